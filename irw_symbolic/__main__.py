@@ -1,0 +1,7 @@
+"""``python -m irw_symbolic``: the ``irw`` command line."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())
