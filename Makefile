@@ -3,13 +3,15 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+# generated/ is byte-identical only for the same SymPy and CasADi: pin the ones that wrote it.
+PINS   := sympy==1.14.0 casadi==3.8.2
 
-.PHONY: install test lint reproduce notebooks clean
+.PHONY: install generate check-generated test lint reproduce notebooks bench clean
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml Makefile
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --upgrade pip
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev]'
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev]' $(PINS)
 	@touch $(STAMP)
 
 install: $(STAMP)            ## create .venv and install the project with its extras
@@ -17,7 +19,13 @@ install: $(STAMP)            ## create .venv and install the project with its ex
 lint: $(STAMP)               ## ruff, configured in pyproject.toml
 	$(BIN)/ruff check .
 
-test: $(STAMP) lint          ## the whole test suite, notebooks included
+generate: $(STAMP)           ## regenerate generated/ from the derivation (commit the result)
+	$(BIN)/python -m irw_symbolic.generate generated
+
+check-generated: $(STAMP)    ## fail when generated/ differs from a fresh generation
+	$(BIN)/python -m irw_symbolic.generate --check generated
+
+test: $(STAMP) lint check-generated  ## the whole test suite, notebooks included
 	$(BIN)/python -m pytest
 
 reproduce: $(STAMP)          ## the main job: derive both models, check them against the paper
@@ -25,6 +33,9 @@ reproduce: $(STAMP)          ## the main job: derive both models, check them aga
 
 notebooks: $(STAMP)          ## execute every notebook in notebooks/ in place
 	$(BIN)/python -m irw_symbolic.notebook_runner notebooks/*.ipynb
+
+bench: $(STAMP)              ## benchmarks (not part of make test): writes out/bench.json
+	$(BIN)/python -m irw_symbolic.benchmark --out out/bench.json
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache build *.egg-info

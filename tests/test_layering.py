@@ -18,7 +18,7 @@ DERIVATION = [
     "lagrange",
     "models",
 ]
-RUN_TIME = ["irw_symbolic", "irw_symbolic.cli"]
+RUN_TIME = ["irw_symbolic", "irw_symbolic.cli", "irw_symbolic.loader", "irw_symbolic.parameters"]
 
 
 def _imports(module: str) -> set[str]:

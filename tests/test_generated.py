@@ -1,0 +1,243 @@
+"""generated/: the plain-Python, CasADi and C code against the SymPy equations and each other."""
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+import sympy as sp
+
+from irw_symbolic import models
+from irw_symbolic.generate import stale_files
+from irw_symbolic.loader import GeneratedCodeError, generated_directory, load_model
+from irw_symbolic.parameters import TABLE_1
+
+GENERATED = generated_directory()
+NAMES = list(models.MODELS)
+RNG_SEED = 20240215
+
+
+def _random_points(name, count=6, seed=RNG_SEED):
+    """Seeded states and parameters around Table 1 and centred rolling."""
+    rng = np.random.default_rng(seed)
+    m = models.derive(name)
+    points = []
+    for _ in range(count):
+        p = {k: v * rng.uniform(0.5, 1.5) for k, v in TABLE_1.items()}
+        p.update(v=rng.uniform(1, 45), K_psi=rng.uniform(0, 1e6), C_psi=rng.uniform(0, 1e4))
+        w = p["v"] / p["r_0"]
+        x = {
+            "y": rng.uniform(-0.03, 0.03),
+            "y_dot": rng.uniform(-0.2, 0.2),
+            "psi": rng.uniform(-0.02, 0.02),
+            "psi_dot": rng.uniform(-0.2, 0.2),
+            "omega_L": w * rng.uniform(0.98, 1.02),
+            "omega_R": w * rng.uniform(0.98, 1.02),
+            "theta_dot": rng.uniform(-1, 1),
+        }
+        points.append((np.array([x[s] for s in m.states]), np.array([p[k] for k in m.parameters])))
+    return points
+
+
+def _sympy_values(name, x, p):
+    m = models.derive(name)
+    subs = {
+        s: sp.Float(float(v), 30)
+        for s, v in zip((*m.state_symbols, *m.parameter_symbols()), (*x, *p), strict=True)
+    }
+    f = np.array([float(e.xreplace(subs).evalf(30)) for e in m.rhs])
+    J = sp.Matrix(m.rhs).jacobian(sp.Matrix(m.state_symbols))
+    jac = np.array(
+        [[float(J[i, j].xreplace(subs).evalf(30)) for j in range(J.cols)] for i in range(J.rows)]
+    )
+    return f, jac
+
+
+def _close(a, b, rel=1e-12):
+    scale = np.maximum(np.abs(b), 1e-300)
+    return np.all((np.abs(a - b) <= rel * scale) | (np.abs(a - b) <= rel * np.max(np.abs(b))))
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_python_module_equals_sympy(name):
+    model = load_model(name, "python")
+    for x, p in _random_points(name):
+        f, jac = _sympy_values(name, x, p)
+        assert _close(model.rhs(x, p), f)
+        assert _close(model.jacobian(x, p), jac)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_casadi_routes_equal_the_python_module(name, tmp_path):
+    py = load_model(name, "python")
+    deserialized = load_model(name, "casadi")
+    assert deserialized.casadi_route == "deserialized"
+    # another CasADi version in the manifest: the loader rebuilds from <model>_casadi.py
+    copy = tmp_path / "generated"
+    shutil.copytree(GENERATED, copy)
+    manifest = json.loads((copy / "manifest.json").read_text())
+    manifest["casadi"] = "0.0.0"
+    (copy / "manifest.json").write_text(json.dumps(manifest))
+    rebuilt = load_model(name, "casadi", copy)
+    assert rebuilt.casadi_route == "rebuilt"
+    assert deserialized.function.name() == name
+    assert deserialized.function.name_in() == ["x", "p"]
+    assert deserialized.function.name_out() == ["xdot"]
+    for x, p in _random_points(name):
+        for cas in (deserialized, rebuilt):
+            assert _close(cas.rhs(x, p), py.rhs(x, p), 1e-12)
+            assert _close(cas.jacobian(x, p), py.jacobian(x, p), 1e-10)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", NAMES)
+def test_compiled_c_equals_python_and_casadi(name, tmp_path):
+    if shutil.which("gcc") is None:
+        pytest.skip("no C compiler")
+    library = tmp_path / f"{name}.so"
+    subprocess.run(
+        ["gcc", "-shared", "-fPIC", "-O2", str(GENERATED / f"{name}.c"), "-o", str(library)],
+        check=True,
+    )
+    f_c = ca.external(name, str(library))
+    jac_c = ca.external(f"{name}_jacobian", str(library))
+    py, cas = load_model(name, "python"), load_model(name, "casadi")
+    for x, p in _random_points(name):
+        xdot = np.asarray(f_c(x, p)).ravel()
+        assert _close(xdot, py.rhs(x, p), 1e-12)
+        assert _close(xdot, cas.rhs(x, p), 1e-12)
+        assert _close(np.asarray(jac_c(x, p)), cas.jacobian(x, p), 1e-12)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_jacobian_equals_central_differences(name):
+    model = load_model(name, "python")
+    for x, p in _random_points(name, count=4, seed=7):
+        jac = model.jacobian(x, p)
+        for j in range(len(x)):
+            h = 1e-6 * max(1.0, abs(x[j]))
+            up, down = x.copy(), x.copy()
+            up[j] += h
+            down[j] -= h
+            fd = (model.rhs(up, p) - model.rhs(down, p)) / (2 * h)
+            scale = np.max(np.abs(jac[:, j])) + 1e-12
+            assert np.max(np.abs(fd - jac[:, j])) <= 1e-5 * scale
+
+
+@pytest.mark.parametrize("backend", ["python", "casadi"])
+def test_a_batch_equals_point_by_point(backend):
+    model = load_model("g2_irw", backend)
+    points = _random_points("g2_irw", count=5)
+    X = np.stack([x for x, _ in points], axis=1)
+    P = np.stack([p for _, p in points], axis=1)
+    f, jac = model.rhs(X, P), model.jacobian(X, P)
+    assert f.shape == (6, 5) and jac.shape == (6, 6, 5)
+    for k, (x, p) in enumerate(points):
+        assert np.allclose(f[:, k], model.rhs(x, p), rtol=1e-14, atol=0)
+        assert np.allclose(jac[:, :, k], model.jacobian(x, p), rtol=1e-14, atol=0)
+    # one parameter vector for many states broadcasts
+    assert np.allclose(model.rhs(X, points[0][1])[:, 0], model.rhs(points[0][0], points[0][1]))
+
+
+def test_float_point_and_division_by_zero():
+    model = load_model("g2_irw", "python")
+    p = model.parameter_vector(TABLE_1)
+    x = [0.0, 0.0, 0.0, 0.0, TABLE_1["v"] / TABLE_1["r_0"], TABLE_1["v"] / TABLE_1["r_0"]]
+    assert np.allclose(model.rhs(x, p), 0)
+    singular = [0.0, 0.1, 0.0, TABLE_1["v"] / TABLE_1["b"], 25.0, 25.0]  # v − bψ̇ = 0
+    assert not np.all(np.isfinite(model.rhs(singular, p)))
+    with pytest.raises(ValueError, match="expected x of shape"):
+        model.rhs([0.0, 1.0], p)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_generated_module_imports_nothing_but_numpy(name):
+    code = (
+        "import sys, importlib.util as u\n"
+        f"spec = u.spec_from_file_location('m', {str(GENERATED / (name + '.py'))!r})\n"
+        "m = u.module_from_spec(spec); spec.loader.exec_module(m)\n"
+        "print('sympy' in sys.modules, any(k.startswith('irw_symbolic') for k in sys.modules))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "False"]
+
+
+def test_loader_does_not_import_sympy():
+    code = (
+        "import sys; from irw_symbolic.loader import load_model; "
+        "load_model('g2_irw', 'python'); load_model('g2_irw', 'casadi'); "
+        "print('sympy' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_loader_errors_for_missing_and_stale_code(tmp_path):
+    with pytest.raises(GeneratedCodeError, match="make generate"):
+        load_model("g2_irw", generated_dir=tmp_path / "nowhere")
+    copy = tmp_path / "generated"
+    shutil.copytree(GENERATED, copy)
+    (copy / "g2_irw.py").write_text((copy / "g2_irw.py").read_text() + "\n# edited\n")
+    with pytest.raises(GeneratedCodeError, match="stale"):
+        load_model("g2_irw", "python", copy)
+    (copy / "g2_irw.casadi").unlink()
+    with pytest.raises(GeneratedCodeError, match="missing"):
+        load_model("g2_irw", "casadi", copy)
+    (copy / "manifest.json").write_text("{not json")
+    with pytest.raises(GeneratedCodeError, match="not valid JSON"):
+        load_model("classical_irw", generated_dir=copy)
+    with pytest.raises(ValueError, match="unknown model 'g9'"):
+        load_model("g9")
+    with pytest.raises(ValueError, match="unknown backend 'julia'"):
+        load_model("g2_irw", "julia")
+
+
+def test_manifest_records_models_versions_and_hashes():
+    manifest = json.loads((GENERATED / "manifest.json").read_text())
+    assert set(manifest["models"]) == set(NAMES)
+    assert manifest["sympy"] == sp.__version__ and manifest["casadi"] == ca.__version__
+    for name, entry in manifest["models"].items():
+        assert tuple(entry["states"]) == models.derive(name).states
+        assert set(entry["files"]) == {
+            f"{name}{s}" for s in (".py", "_casadi.py", ".casadi", ".c", ".h")
+        }
+
+
+@pytest.mark.slow
+def test_check_detects_an_edited_and_a_missing_file(tmp_path):
+    copy = tmp_path / "generated"
+    shutil.copytree(GENERATED, copy)
+    assert stale_files(copy) == []
+    (copy / "classical_irw.h").write_text("/* edited */\n")
+    (copy / "g2_irw.c").unlink()
+    (copy / "notes.txt").write_text("hand-made\n")
+    assert sorted(stale_files(copy)) == [
+        "differs: classical_irw.h",
+        "missing: g2_irw.c",
+        "not generated: notes.txt",
+    ]
+
+
+@pytest.mark.slow
+def test_regeneration_is_byte_identical(tmp_path):
+    from irw_symbolic.generate import generate
+
+    generate(tmp_path / "a")
+    generate(tmp_path / "b")
+    files = sorted(p.name for p in (tmp_path / "a").iterdir())
+    assert files == sorted(p.name for p in (tmp_path / "b").iterdir())
+    for f in files:
+        assert (tmp_path / "a" / f).read_bytes() == (tmp_path / "b" / f).read_bytes()
+        assert (tmp_path / "a" / f).read_bytes() == (GENERATED / f).read_bytes()
+
+
+def test_generate_leaves_no_temporary_folder(tmp_path):
+    from irw_symbolic.generate import generate
+
+    generate(tmp_path / "out")
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]
+    assert Path(tmp_path / "out" / "manifest.json").is_file()
