@@ -28,8 +28,9 @@ check-generated: $(STAMP)    ## fail when generated/ differs from a fresh genera
 test: $(STAMP) lint check-generated  ## the whole test suite, notebooks included
 	$(BIN)/python -m pytest
 
-reproduce: $(STAMP)          ## the main job: derive both models, check them against the paper
+reproduce: check-generated   ## the main job: check the derivation, run the paper's scenarios
 	$(BIN)/irw check
+	$(BIN)/irw reproduce --out out/reproduce --no-check
 
 notebooks: $(STAMP)          ## execute every notebook in notebooks/ in place
 	$(BIN)/python -m irw_symbolic.notebook_runner notebooks/*.ipynb

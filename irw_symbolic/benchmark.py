@@ -62,7 +62,7 @@ def time_rhs(batch: int = 1000) -> dict[str, float]:
     """Seconds per ``rhs`` call of the generated G2-IRW, per backend."""
     py = load_model(MODEL, "python")
     cas = load_model(MODEL, "casadi")
-    params = dict(TABLE_1, K_psi=5e4, C_psi=500.0)
+    params = dict(TABLE_1, v=45.0, K_psi=5e4, C_psi=500.0)
     p = py.parameter_vector(params)
     w = params["v"] / params["r_0"]
     x = np.array([0.005, 0.01, 0.001, 0.002, w * 1.001, w * 0.999])

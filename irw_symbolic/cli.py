@@ -1,9 +1,10 @@
 """The ``irw`` command line (also ``python -m irw_symbolic``).
 
-Run-time module: importing it does not import SymPy. Sub-commands that need the derivation
-(``check``) import the build-time modules when they run.
+Run-time module: importing it does not import SymPy. ``check`` (and the freshness check of
+``reproduce``) import the build-time modules when they run.
 
-Bad input gets one line on stderr naming what is wrong and a non-zero exit, never a traceback.
+Bad input gets one line on stderr naming what is wrong and a non-zero exit, never a traceback,
+and no partial output file.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ import argparse
 import json
 import sys
 import time
+from pathlib import Path
 
 
 class _Parser(argparse.ArgumentParser):
@@ -19,6 +21,10 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+class UsageError(ValueError):
+    """Bad input detected by a command (reported in one line, exit 2)."""
 
 
 def _cmd_check(args) -> int:
@@ -40,17 +46,142 @@ def _cmd_check(args) -> int:
     return 1 if failed else 0
 
 
+def _parameters(args, condition: str | None):
+    from .parameters import BASES, resolve
+
+    base, file = "table1", None
+    if args.params:
+        if args.params in BASES:
+            base = args.params
+        else:
+            file = args.params
+    overrides = {"v": args.v, "K_psi": args.k_psi, "C_psi": args.c_psi}
+    return resolve(base, condition=condition, file=file, overrides=overrides)
+
+
+def _cmd_simulate(args) -> int:
+    from .classify import classify
+    from .simulate import simulate
+
+    if args.t_end <= 0:
+        raise UsageError(f"--t-end must be positive, got {args.t_end}")
+    if args.plot and not args.plot.lower().endswith(".png"):
+        raise UsageError(f"--plot must name a .png file, got {args.plot}")
+    params = _parameters(args, args.condition)
+    run = simulate(
+        args.model,
+        params,
+        x0={"y": args.y0},
+        t_end=args.t_end,
+        backend=args.backend,
+        flange_clearance=args.flange_clearance,
+    )
+    result = classify(run)
+    if args.csv:
+        run.to_csv(args.csv)
+    if args.plot:
+        from . import plotting
+
+        plotting.time_history_figure(
+            [run],
+            [args.model],
+            f"{args.condition} — {args.model}",
+            args.plot,
+            args.flange_clearance,
+        )
+    report = {
+        "model": run.model,
+        "condition": args.condition,
+        "status": run.status,
+        "motion": result.motion,
+        "t_end": run.t_end,
+        "final": run.final,
+        "delta_omega_final": float(run.delta_omega[-1]),
+        "reason": result.reason,
+        "backend": run.backend,
+        "parameters": run.parameters,
+        "events": [{"kind": e.kind, "t": e.t} for e in run.events],
+        "measures": result.measures,
+        "message": run.message,
+    }
+    if args.json:
+        print(json.dumps(report))
+    else:
+        print(f"{run.model} at {args.condition}: {result.motion} ({result.reason})")
+        print(f"  status {run.status} at t = {run.t_end:.4f} s")
+        for name, value in run.final.items():
+            print(f"  {name:>9} = {value: .6g}")
+        print(f"  {'Δω':>9} = {run.delta_omega[-1]: .6g} rad/s")
+    return 0
+
+
+def _cmd_reproduce(args) -> int:
+    from .reproduce import reproduce
+
+    started = time.perf_counter()
+    report = reproduce(args.out, backend=args.backend, check=not args.no_check)
+    runs = [r for s in report["scenarios"].values() for r in s["runs"] if r["agrees"] is not None]
+    agreed = sum(r["agrees"] for r in runs)
+    print(f"{agreed} of {len(runs)} G2-IRW runs classified as the paper describes them")
+    print(f"figures and summary in {args.out}/ ({time.perf_counter() - started:.1f} s)")
+    return 0
+
+
+def _add_parameter_options(parser):
+    parser.add_argument(
+        "--params",
+        metavar="SET|FILE.toml",
+        help="parameter set (table1, scaled_rig) or a TOML file (default table1)",
+    )
+    parser.add_argument("--v", type=float, help="forward speed, m/s (overrides the condition)")
+    parser.add_argument("--k-psi", type=float, help="yaw stiffness K_psi, N·m/rad")
+    parser.add_argument("--c-psi", type=float, help="yaw damping C_psi, N·m·s/rad")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="irw",
-        description="Independently rotating wheelset: derivation, conformance with the paper.",
+        description="Independently rotating wheelset: derivation, simulation, reproduction.",
     )
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
     check = sub.add_parser(
         "check", help="derive the models and compare every equation with the paper's"
     )
     check.add_argument("--json", action="store_true", help="print one JSON object")
     check.set_defaults(func=_cmd_check)
+
+    sim = sub.add_parser("simulate", help="simulate one condition and classify the motion")
+    sim.add_argument("condition", help="e.g. V10-S6-C6 (Tables 2-4), or V10 with --k-psi/--c-psi")
+    sim.add_argument(
+        "--model",
+        default="g2_irw",
+        help="g2_irw (default), classical_irw or an ablation (see generated/manifest.json)",
+    )
+    sim.add_argument("--t-end", type=float, default=10.0, help="end time, s (default 10)")
+    sim.add_argument(
+        "--y0", type=float, default=0.005, help="initial lateral displacement, m (default 0.005)"
+    )
+    sim.add_argument("--backend", choices=("casadi", "scipy"), default="casadi")
+    sim.add_argument(
+        "--flange-clearance",
+        type=float,
+        default=0.032,
+        help="|y| at which flange contact stops the run, m (default 0.032, Fig. 7)",
+    )
+    _add_parameter_options(sim)
+    sim.add_argument("--json", action="store_true", help="print one JSON object")
+    sim.add_argument("--plot", metavar="FILE.png", help="write the four-panel figure")
+    sim.add_argument("--csv", metavar="FILE", help="write the trajectory as CSV")
+    sim.set_defaults(func=_cmd_simulate)
+
+    rep = sub.add_parser("reproduce", help="run the paper's scenarios, write figures and a summary")
+    rep.add_argument("--out", type=Path, default=Path("out/reproduce"), help="output folder")
+    rep.add_argument("--backend", choices=("casadi", "scipy"), default="casadi")
+    rep.add_argument(
+        "--no-check", action="store_true", help="skip the freshness check of generated/"
+    )
+    rep.set_defaults(func=_cmd_reproduce)
     return parser
 
 
@@ -58,8 +189,9 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (ValueError, OSError) as exc:
-        print(f"irw {args.command}: error: {exc}", file=sys.stderr)
+    except (ValueError, OSError, RuntimeError, KeyError) as exc:
+        message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        print(f"irw {args.command}: error: {message}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("irw: interrupted", file=sys.stderr)

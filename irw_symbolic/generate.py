@@ -23,6 +23,7 @@ naming the files, when DIR differs.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import filecmp
 import hashlib
 import json
@@ -36,6 +37,7 @@ import casadi as ca
 import sympy as sp
 
 from . import __version__, models
+from .files import staged_folder
 from .printers import CASADI, NUMPY, Dialect, to_source
 
 #: Identifiers for symbols whose names are Python keywords.
@@ -283,6 +285,8 @@ def write_all(folder: Path, names=None, progress=None) -> dict:
         files = _write_model(art, folder)
         entries[name] = {
             "description": art.description,
+            "effects": dataclasses.asdict(models.model_spec(name).effects),
+            "classical_form": models.model_spec(name).classical_form,
             "states": list(art.states),
             "parameters": list(art.parameters),
             "equations_sha256": art.equations_sha256,
@@ -302,18 +306,8 @@ def write_all(folder: Path, names=None, progress=None) -> dict:
 
 def generate(out: Path, progress=None) -> dict:
     """Regenerate ``out`` atomically: write a temporary folder, then move the files in."""
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(dir=out.parent, prefix=".generated-") as tmp:
-        manifest = write_all(Path(tmp), progress=progress)
-        out.mkdir(exist_ok=True)
-        fresh = {p.name for p in Path(tmp).iterdir()}
-        for old in out.iterdir():
-            if old.is_file() and old.name not in fresh:
-                old.unlink()
-        for name in sorted(fresh):
-            (Path(tmp) / name).replace(out / name)
-    return manifest
+    with staged_folder(out, prune=True) as tmp:
+        return write_all(tmp, progress=progress)
 
 
 def stale_files(folder: Path) -> list[str]:

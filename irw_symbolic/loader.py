@@ -99,6 +99,7 @@ class GeneratedModel:
     states: tuple[str, ...]
     parameters: tuple[str, ...]
     equations_sha256: str
+    effects: dict = field(default_factory=dict)
     module: ModuleType | None = None
     function: Any = None
     jacobian_function: Any = None
@@ -107,6 +108,11 @@ class GeneratedModel:
 
     def __post_init__(self):
         self._index = {n: i for i, n in enumerate(self.states)}
+
+    @property
+    def creep_at_wheel_speed(self) -> bool:
+        """True when the creepages divide by each wheel's speed v ± bψ̇ (Eq. 4), not by v."""
+        return self.effects.get("creep_speed") == "wheel"
 
     def state_index(self, name: str) -> int:
         try:
@@ -172,6 +178,7 @@ def load_model(
         "states": tuple(entry["states"]),
         "parameters": tuple(entry["parameters"]),
         "equations_sha256": entry["equations_sha256"],
+        "effects": dict(entry.get("effects", {})),
     }
     if backend == "python":
         module = _import(_verified(folder, entry, f"{name}.py"), f"irw_generated_{name}")

@@ -27,7 +27,7 @@ def _random_points(name, count=6, seed=RNG_SEED):
     m = models.derive(name)
     points = []
     for _ in range(count):
-        p = {k: v * rng.uniform(0.5, 1.5) for k, v in TABLE_1.items()}
+        p = {k: v * rng.uniform(0.5, 1.5) for k, v in TABLE_1.items()}  # v, K, C set below
         p.update(v=rng.uniform(1, 45), K_psi=rng.uniform(0, 1e6), C_psi=rng.uniform(0, 1e4))
         w = p["v"] / p["r_0"]
         x = {
@@ -145,10 +145,10 @@ def test_a_batch_equals_point_by_point(backend):
 
 def test_float_point_and_division_by_zero():
     model = load_model("g2_irw", "python")
-    p = model.parameter_vector(TABLE_1)
-    x = [0.0, 0.0, 0.0, 0.0, TABLE_1["v"] / TABLE_1["r_0"], TABLE_1["v"] / TABLE_1["r_0"]]
+    p = model.parameter_vector(dict(TABLE_1, v=10.0))
+    x = [0.0, 0.0, 0.0, 0.0, 10.0 / TABLE_1["r_0"], 10.0 / TABLE_1["r_0"]]
     assert np.allclose(model.rhs(x, p), 0)
-    singular = [0.0, 0.1, 0.0, TABLE_1["v"] / TABLE_1["b"], 25.0, 25.0]  # v − bψ̇ = 0
+    singular = [0.0, 0.1, 0.0, 10.0 / TABLE_1["b"], 25.0, 25.0]  # v − bψ̇ = 0
     assert not np.all(np.isfinite(model.rhs(singular, p)))
     with pytest.raises(ValueError, match="expected x of shape"):
         model.rhs([0.0, 1.0], p)

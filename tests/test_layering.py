@@ -18,7 +18,11 @@ DERIVATION = [
     "lagrange",
     "models",
 ]
-RUN_TIME = ["irw_symbolic", "irw_symbolic.cli", "irw_symbolic.loader", "irw_symbolic.parameters"]
+RUN_TIME = [
+    "irw_symbolic", "irw_symbolic.cli", "irw_symbolic.loader", "irw_symbolic.parameters",
+    "irw_symbolic.simulate", "irw_symbolic.classify", "irw_symbolic.plotting",
+    "irw_symbolic.scenarios", "irw_symbolic.reproduce", "irw_symbolic.files",
+]  # fmt: skip
 
 
 def _imports(module: str) -> set[str]:
@@ -52,5 +56,17 @@ def test_deriving_both_models_leaves_the_transcription_unimported():
 @pytest.mark.parametrize("module", RUN_TIME)
 def test_run_time_modules_do_not_import_sympy(module):
     code = f"import sys, {module}; print('sympy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_a_simulation_does_not_import_sympy():
+    code = (
+        "import sys; from irw_symbolic.parameters import resolve; "
+        "from irw_symbolic.simulate import simulate; from irw_symbolic.classify import classify; "
+        "classify(simulate('g2_irw', resolve(condition='V5-S6-C6'), t_end=1.0, backend='casadi')); "
+        "classify(simulate('g2_irw', resolve(condition='V5-S6-C6'), t_end=1.0, backend='scipy')); "
+        "print('sympy' in sys.modules)"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"

@@ -1,0 +1,286 @@
+"""``irw reproduce``: the paper's scenarios (Figs. 8–21) with the G2-IRW and the classical model.
+
+Run-time module (no SymPy on the simulation path; the freshness check of ``generated/`` imports
+the generator). For every scenario of :mod:`irw_symbolic.scenarios` it simulates each run,
+classifies the motion (:mod:`irw_symbolic.classify`), draws the figure in the paper's layout
+and writes ``summary.md``: every run with its classified motion beside the paper's description.
+Two measurements go beyond classification:
+
+* Fig. 17: the late-time decay rate of y against η of Eq. (44) and against the slowest root of
+  the linearised G2-IRW;
+* Figs. 20–21: the fitted slope of Δω against y over the end states against 2λv/r_0² (Eq. 47).
+
+All files are written into a temporary folder and moved into ``--out`` at the end.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import plotting
+from .classify import Classification, classify, steady_state_slope
+from .files import staged_folder
+from .loader import load_model
+from .parameters import resolve, total_vertical_load
+from .scenarios import SCENARIOS, RunSpec, Scenario
+from .simulate import FLANGE_CLEARANCE, Trajectory, simulate
+
+STEADY_STAGE_FROM = 100.0
+"""s: by then the runs of Figs. 20–21 are in the steady convergent stage."""
+
+
+@dataclass
+class Outcome:
+    spec: RunSpec
+    run: Trajectory
+    classification: Classification
+    seconds: float
+
+    @property
+    def agrees(self) -> bool | None:
+        if self.spec.expected is None:
+            return None
+        return self.classification.motion == self.spec.expected
+
+
+def eta(parameters) -> float:
+    """Eq. (44), as a rate: λ v ((m_C + 2m_W) g + F_Lz + F_Rz) / (2 b k_22), s⁻¹."""
+    p = parameters
+    return p["lambda"] * p["v"] * total_vertical_load(p) / (2 * p["b"] * p["k_22"])
+
+
+def decay_rate(run: Trajectory, t_from: float) -> float:
+    """−d ln|y|/dt fitted over t ≥ t_from (s⁻¹; positive for a decaying y)."""
+    keep = run.t >= t_from
+    slope = np.polyfit(run.t[keep], np.log(np.abs(run["y"][keep])), 1)[0]
+    return float(-slope)
+
+
+def slowest_root(model_name: str, parameters) -> float:
+    """The real eigenvalue of smallest magnitude of the Jacobian at centred rolling, s⁻¹."""
+    model = load_model(model_name)
+    omega = parameters["v"] / parameters["r_0"]
+    centred = {"omega_L": omega, "omega_R": omega}
+    x = np.array([centred.get(s, 0.0) for s in model.states])
+    roots = np.linalg.eigvals(model.jacobian(x, model.parameter_vector(parameters)))
+    real = roots[np.abs(roots.imag) < 1e-9].real
+    return float(real[np.argmin(np.abs(real))])
+
+
+def fitted_slope(runs: list[Trajectory], t_from: float | None = None) -> tuple[float, float]:
+    """Least-squares line Δω = a·y + c; returns (a, c).
+
+    Through the end states of ``runs`` (as the paper fits Fig. 20), or, with ``t_from``,
+    through every state of the runs from that time on (the whole steady convergent stage).
+    """
+    if t_from is None:
+        y = np.array([r["y"][-1] for r in runs])
+        dw = np.array([r.delta_omega[-1] for r in runs])
+    else:
+        y = np.concatenate([r["y"][r.t >= t_from] for r in runs])
+        dw = np.concatenate([r.delta_omega[r.t >= t_from] for r in runs])
+    a, c = np.polyfit(y, dw, 1)
+    return float(a), float(c)
+
+
+def run_scenario(sc: Scenario, backend: str, progress, counter) -> list[Outcome]:
+    outcomes = []
+    for spec in sc.runs:
+        counter[0] += 1
+        params = resolve("table1", condition=spec.condition)
+        started = time.perf_counter()
+        run = simulate(spec.model, params, x0=spec.x0 or None, t_end=spec.t_end, backend=backend)
+        seconds = time.perf_counter() - started
+        result = classify(run)
+        outcomes.append(Outcome(spec, run, result, seconds))
+        progress(
+            f"[{counter[0]:3d}/{counter[1]}] {sc.figure:8s} {spec.label:48s} "
+            f"{result.motion:17s} ({run.status}, {seconds:.2f} s)"
+        )
+    return outcomes
+
+
+def _draw(sc: Scenario, outcomes: list[Outcome], folder: Path, extras: dict) -> list[str]:
+    names = []
+    if sc.kind == "phase3d":
+        for model, title in (("g2_irw", "G2-IRW"), ("classical_irw", "classical IRW")):
+            chosen = [o for o in outcomes if o.spec.model == model]
+            name = f"{sc.key}_{model}.png"
+            slope = steady_state_slope(chosen[0].run.parameters)
+            fit = extras.get(f"fitted_slope_{model}")
+            plotting.phase_3d_figure(
+                [o.run for o in chosen],
+                [o.spec.label.split(": ")[1] for o in chosen],
+                f"{sc.title} — {title}",
+                folder / name,
+                slope,
+                fit,
+            )
+            names.append(name)
+        return names
+    if sc.key in ("fig18", "fig19"):
+        for model, title in (("g2_irw", "G2-IRW"), ("classical_irw", "classical IRW")):
+            chosen = [o for o in outcomes if o.spec.model == model]
+            name = f"{sc.key}_{model}.png"
+            plotting.time_history_figure(
+                [o.run for o in chosen],
+                [o.spec.label.split(": ")[1] for o in chosen],
+                f"{sc.title} — {title}",
+                folder / name,
+            )
+            names.append(name)
+        return names
+    name = f"{sc.key}.png"
+    plotting.time_history_figure(
+        [o.run for o in outcomes],
+        [o.spec.label for o in outcomes],
+        sc.title,
+        folder / name,
+        FLANGE_CLEARANCE,
+    )
+    return [name]
+
+
+def _measure(sc: Scenario, outcomes: list[Outcome]) -> dict:
+    extras = {}
+    if sc.key == "fig17":
+        g2 = next(o for o in outcomes if o.spec.model == "g2_irw")
+        params = resolve("table1", condition=g2.spec.condition)
+        extras["decay_rate"] = decay_rate(g2.run, 50.0)
+        extras["eta_eq44"] = eta(params)
+        extras["slowest_root"] = -slowest_root("g2_irw", params)
+    if sc.kind == "phase3d" and len(sc.runs) > 2:
+        for model in ("g2_irw", "classical_irw"):
+            chosen = [o.run for o in outcomes if o.spec.model == model]
+            a, c = fitted_slope(chosen)
+            extras[f"fitted_slope_{model}"] = a
+            extras[f"fitted_intercept_{model}"] = c
+            extras[f"fitted_slope_late_{model}"] = fitted_slope(chosen, STEADY_STAGE_FROM)[0]
+            extras[f"psi_end_max_{model}"] = max(abs(r["psi"][-1]) for r in chosen)
+        extras["eq47_slope"] = steady_state_slope(outcomes[0].run.parameters)
+    return extras
+
+
+_MOTION_TEXT = {
+    "derailment": "derailment",
+    "hunting": "hunting",
+    "offset_running": "offset running",
+    "centered_running": "centred running",
+}
+
+
+def _mark(agrees):
+    return "—" if agrees is None else ("✓" if agrees else "✗")
+
+
+def summary_markdown(
+    results: list[tuple[Scenario, list[Outcome], dict, list[str]]], seconds: float, backend: str
+) -> str:
+    compared = [o for _, outs, _, _ in results for o in outs if o.agrees is not None]
+    agreed = sum(o.agrees for o in compared)
+    lines = [
+        "# Reproduction of Jia, Yin & Wang (2024), Figs. 8–21",
+        "",
+        f"{agreed} of {len(compared)} G2-IRW runs are classified as the paper describes them "
+        f"(backend {backend}, {seconds:.1f} s in all). The motion is judged on the trajectory "
+        "(rules in `irw_symbolic/classify.py`); the classical model (Eq. 48) runs beside it for "
+        "comparison, and the paper does not describe its motion.",
+        "",
+    ]
+    for sc, outcomes, extras, figures in results:
+        lines += [f"## {sc.title}", "", f"Paper: {sc.paper}", ""]
+        lines += [f"![{sc.figure}]({f})" for f in figures] + [""]
+        lines += [
+            "| run | status | t_end (s) | classified motion | paper | agrees |",
+            "|---|---|---|---|---|---|",
+        ]
+        for o in outcomes:
+            expected = _MOTION_TEXT.get(o.spec.expected, "—") if o.spec.expected else "—"
+            lines.append(
+                f"| {o.spec.label} | {o.run.status} | {o.run.t_end:.3f} | "
+                f"{_MOTION_TEXT[o.classification.motion]} | {expected} | {_mark(o.agrees)} |"
+            )
+        lines.append("")
+        if "decay_rate" in extras:
+            rel = extras["decay_rate"] / extras["eta_eq44"] - 1
+            lines += [
+                "Late-time decay rate of y (fit over 50–100 s): "
+                f"**{extras['decay_rate']:.5f} s⁻¹**; "
+                f"η of Eq. (44): {extras['eta_eq44']:.5f} s⁻¹ ({rel:+.1%}); slowest root of the "
+                f"linearised G2-IRW: {extras['slowest_root']:.5f} s⁻¹. Eq. (44) neglects the small "
+                "yaw angle that the gyroscopic moment and the wheels' angular acceleration keep up "
+                "during the convergence (Eqs. 38–40 set it to zero).",
+                "",
+            ]
+        if "eq47_slope" in extras:
+            lines += [
+                f"Fitted slope of Δω against y — over the end states: G2-IRW "
+                f"**{extras['fitted_slope_g2_irw']:.4f}**, classical "
+                f"{extras['fitted_slope_classical_irw']:.4f}; over all states from "
+                f"{STEADY_STAGE_FROM:g} s on: G2-IRW **{extras['fitted_slope_late_g2_irw']:.4f}**, "
+                f"classical {extras['fitted_slope_late_classical_irw']:.4f} (rad/s)/m. Eq. (47): "
+                f"2λv/r_0² = {extras['eq47_slope']:.4f} (rad/s)/m. Largest final |ψ|: "
+                f"{extras['psi_end_max_g2_irw']:.1e} rad (G2-IRW).",
+                "",
+            ]
+    return "\n".join(lines)
+
+
+def reproduce(
+    out: str | Path, backend: str = "casadi", check: bool = True, progress=None, scenarios=SCENARIOS
+) -> dict:
+    """Run every scenario; write the figures, ``summary.md`` and ``summary.json`` to ``out``."""
+    progress = progress or (lambda line: print(line, file=sys.stderr, flush=True))
+    if check:
+        from .generate import stale_files  # build time: SymPy
+        from .loader import generated_directory
+
+        problems = stale_files(generated_directory())
+        if problems:
+            raise RuntimeError(
+                f"generated/ is stale ({'; '.join(problems[:3])}): run `make generate`"
+            )
+        progress("generated/ is fresh")
+    started = time.perf_counter()
+    counter = [0, sum(len(s.runs) for s in scenarios)]
+    results = []
+    with staged_folder(out) as folder:
+        for sc in scenarios:
+            outcomes = run_scenario(sc, backend, progress, counter)
+            extras = _measure(sc, outcomes)
+            figures = _draw(sc, outcomes, folder, extras)
+            results.append((sc, outcomes, extras, figures))
+        seconds = time.perf_counter() - started
+        (folder / "summary.md").write_text(summary_markdown(results, seconds, backend) + "\n")
+        report = {
+            "backend": backend,
+            "seconds": seconds,
+            "scenarios": {
+                sc.key: {
+                    "figure": sc.figure,
+                    "extras": extras,
+                    "runs": [
+                        {
+                            "label": o.spec.label,
+                            "model": o.spec.model,
+                            "condition": o.spec.condition,
+                            "status": o.run.status,
+                            "t_end": o.run.t_end,
+                            "motion": o.classification.motion,
+                            "expected": o.spec.expected,
+                            "agrees": o.agrees,
+                        }
+                        for o in outcomes
+                    ],
+                }
+                for sc, outcomes, extras, _ in results
+            },
+        }
+        (folder / "summary.json").write_text(json.dumps(report, indent=2) + "\n")
+    return report
