@@ -46,8 +46,8 @@ def _cmd_check(args) -> int:
     return 1 if failed else 0
 
 
-def _parameters(args, condition: str | None):
-    from .parameters import BASES, resolve
+def _parameters(args, condition: str | None, require_speed: bool = True):
+    from .parameters import BASES, PARAMETER_NAMES, resolve
 
     base, file = "table1", None
     if args.params:
@@ -55,8 +55,10 @@ def _parameters(args, condition: str | None):
             base = args.params
         else:
             file = args.params
-    overrides = {"v": args.v, "K_psi": args.k_psi, "C_psi": args.c_psi}
-    return resolve(base, condition=condition, file=file, overrides=overrides)
+    overrides = {"v": getattr(args, "v", None), "K_psi": args.k_psi, "C_psi": args.c_psi}
+    required = PARAMETER_NAMES if require_speed else tuple(n for n in PARAMETER_NAMES if n != "v")
+    values = resolve(base, condition=condition, file=file, overrides=overrides, required=required)
+    return values if require_speed else dict(values, v=values.get("v", 1.0))
 
 
 def _cmd_simulate(args) -> int:
@@ -127,6 +129,88 @@ def _cmd_reproduce(args) -> int:
     return 0
 
 
+def _cmd_steady_state(args) -> int:
+    import math
+
+    from .loader import load_analysis
+    from .parameters import BASES, resolve
+
+    if args.v is not None and args.wheel_speed_rpm is not None:
+        raise UsageError("give either --v or --wheel-speed-rpm, not both")
+    base, file = "table1", None
+    if args.params:
+        base, file = (args.params, None) if args.params in BASES else ("table1", args.params)
+    rpm = args.wheel_speed_rpm
+    overrides = {"v": args.v}
+    if rpm is not None:
+        if rpm <= 0:
+            raise UsageError(f"--wheel-speed-rpm must be positive, got {rpm}")
+        r_0 = resolve(base, file=file, required=("r_0",))["r_0"]
+        overrides["v"] = rpm * 2 * math.pi / 60 * r_0  # v = ω r_0, r/min converted once here
+    slope_needs = ("lambda", "r_0", "v")
+    eta_needs = (*slope_needs, "m_C", "m_W", "g", "F_Lz", "F_Rz", "b", "k_22")
+    p = resolve(base, file=file, overrides=overrides, required=slope_needs)
+    analysis = load_analysis()
+    has_eta = all(k in p for k in eta_needs)
+    report = {
+        "v": p["v"],
+        "slope": float(analysis.steady_state_slope(p)),
+        "eta": float(analysis.decay_coefficient(p)) if has_eta else None,
+        "omega_centred": p["v"] / p["r_0"],
+    }
+    if args.delta_omega_rpm is not None:
+        delta_omega = args.delta_omega_rpm * 2 * math.pi / 60
+        report["delta_omega"] = delta_omega
+        report["y"] = float(analysis.lateral_offset(p, delta_omega))
+    if args.json:
+        print(json.dumps(report))
+        return 0
+    print(f"steady states at v = {p['v']:.6g} m/s")
+    print(f"  Eq. (47) slope dΔω/dy = 2λv/r_0² = {report['slope']:.6g} (rad/s)/m")
+    eta = report["eta"]
+    print(
+        f"  Eq. (44) η = {eta:.6g} 1/s"
+        if eta is not None
+        else "  Eq. (44) η: needs k_22 (not in this set)"
+    )
+    print(f"  centred running: ω_L = ω_R = v/r_0 = {report['omega_centred']:.6g} rad/s")
+    if "y" in report:
+        print(f"  Δω = {report['delta_omega']:.6g} rad/s implies y = {report['y'] * 1e3:.6g} mm")
+    return 0
+
+
+def _cmd_stability(args) -> int:
+    from .stability import stability_report
+
+    p = _parameters(args, None, require_speed=False)
+    report = stability_report(args.model, p, (args.v_min, args.v_max))
+    if args.json:
+        print(json.dumps(report))
+        return 0
+    onset = report["hunting_onset_speed"]
+    print(
+        f"{report['model']}, K_psi = {report['K_psi']:g} N·m/rad, "
+        f"C_psi = {report['C_psi']:g} N·m·s/rad"
+    )
+    lo, hi = report["search_range"]
+    print(
+        f"  hunting onset speed: {onset:.6g} m/s"
+        if onset
+        else f"  no hunting onset in {lo:g}-{hi:g} m/s"
+    )
+    if report["divergence"]:
+        spans = ", ".join(f"{a:.3g}-{b:.3g}" for a, b in report["divergence"])
+        print(f"  divergence (a positive real root) at speeds {spans} m/s")
+    else:
+        print("  no divergence root in the search range")
+    if report["divergence_stiffness"] is not None:
+        print(
+            "  closed form: divergence at every speed when K_psi < λbW = "
+            f"{report['divergence_stiffness']:.6g} N·m/rad"
+        )
+    return 0
+
+
 def _add_parameter_options(parser):
     parser.add_argument(
         "--params",
@@ -174,6 +258,34 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--plot", metavar="FILE.png", help="write the four-panel figure")
     sim.add_argument("--csv", metavar="FILE", help="write the trajectory as CSV")
     sim.set_defaults(func=_cmd_simulate)
+
+    steady = sub.add_parser("steady-state", help="the steady-state line (Eq. 47) and η (Eq. 44)")
+    steady.add_argument(
+        "--params", metavar="SET|FILE.toml", help="table1 (default), scaled_rig or a TOML file"
+    )
+    steady.add_argument("--v", type=float, help="forward speed, m/s")
+    steady.add_argument("--wheel-speed-rpm", type=float, help="wheel speed, r/min (sets v = ω r_0)")
+    steady.add_argument(
+        "--delta-omega-rpm", type=float, help="a measured Δω, r/min: report the offset y"
+    )
+    steady.add_argument("--json", action="store_true", help="print one JSON object")
+    steady.set_defaults(func=_cmd_steady_state)
+
+    stab = sub.add_parser("stability", help="linear stability: hunting onset speed and divergence")
+    stab.add_argument("--model", default="g2_irw")
+    stab.add_argument(
+        "--params", metavar="SET|FILE.toml", help="table1 (default), scaled_rig or a TOML file"
+    )
+    stab.add_argument("--k-psi", type=float, help="yaw stiffness K_psi, N·m/rad")
+    stab.add_argument("--c-psi", type=float, help="yaw damping C_psi, N·m·s/rad")
+    stab.add_argument(
+        "--v-min", type=float, default=0.5, help="lowest speed searched, m/s (default 0.5)"
+    )
+    stab.add_argument(
+        "--v-max", type=float, default=100.0, help="highest speed searched, m/s (default 100)"
+    )
+    stab.add_argument("--json", action="store_true", help="print one JSON object")
+    stab.set_defaults(func=_cmd_stability)
 
     rep = sub.add_parser("reproduce", help="run the paper's scenarios, write figures and a summary")
     rep.add_argument("--out", type=Path, default=Path("out/reproduce"), help="output folder")

@@ -19,13 +19,27 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from . import energies, forces, kinematics, models, paper
+from . import energies, forces, kinematics, models, paper, steady_state
+from . import symbols as s
 from .symbols import alpha_dot, psi, snapshot, y_t
 
 
 def exactly_equal(derived: sp.Expr, printed: sp.Expr) -> bool:
     """True when ``derived − printed`` is identically 0 as a rational function."""
     return sp.cancel(sp.together(sp.expand(snapshot(derived) - printed))) == 0
+
+
+_STATES = {s.y, s.y_dot, s.psi, s.psi_dot, s.omega_L, s.omega_R, s.theta_dot}
+
+
+def same_equation(derived: sp.Expr, printed: sp.Expr) -> bool:
+    """True when the equations ``derived = 0`` and ``printed = 0`` are the same equation.
+
+    Their left-hand sides differ by a non-zero factor free of the states (a sign, or a
+    coefficient the paper divided out).
+    """
+    ratio = sp.cancel(sp.together(snapshot(derived) / printed))
+    return ratio != 0 and not (ratio.free_symbols & _STATES)
 
 
 @dataclass(frozen=True)
@@ -36,6 +50,8 @@ class Check:
     what: str
     derived: Callable[[], sp.Expr]
     printed: sp.Expr
+    equation: bool = False
+    """Compare as equations "= 0" (up to a state-free factor), not as expressions."""
 
 
 @dataclass(frozen=True)
@@ -158,13 +174,89 @@ CHECKS: tuple[Check, ...] = (
     Check("48", "classical IRW lateral equation", _eq("classical_irw", 0), paper.EQ48_lateral),
     Check("48", "classical IRW yaw equation", _eq("classical_irw", 1), paper.EQ48_yaw),
     Check("48", "classical IRW wheel equation (θ̇)", _eq("classical_irw", 2), paper.EQ48_wheels),
+    Check(
+        "33",
+        "rolling condition of the left wheel (= 0)",
+        steady_state.rolling_condition,
+        paper.EQ33,
+        equation=True,
+    ),
+    Check(
+        "33",
+        "rolling condition of the right wheel (= 0)",
+        lambda: steady_state.rolling_condition("R"),
+        paper.EQ33_right,
+        equation=True,
+    ),
+    Check(
+        "34",
+        "steady speed of the left wheel, with ψ̇",
+        lambda: steady_state.wheel_speed("L", False),
+        paper.EQ34_with_yaw_rate,
+    ),
+    Check("34", "steady speed of the left wheel ω_L", steady_state.wheel_speed, paper.EQ34),
+    Check(
+        "35",
+        "steady speed of the right wheel ω_R",
+        lambda: steady_state.wheel_speed("R"),
+        paper.EQ35,
+    ),
+    Check(
+        "36", "Taylor expansion of ω_L at y = 0", steady_state.wheel_speed_series, paper.EQ36_left
+    ),
+    Check(
+        "36",
+        "Taylor expansion of ω_R at y = 0",
+        lambda: steady_state.wheel_speed_series("R"),
+        paper.EQ36_right,
+    ),
+    Check(
+        "37", "differential rotational speed Δω", steady_state.differential_wheel_speed, paper.EQ37
+    ),
+    Check(
+        "38",
+        "yaw balance at steady state (= 0)",
+        steady_state.yaw_balance,
+        paper.EQ38,
+        equation=True,
+    ),
+    Check("39", "steady yaw angle ψ", steady_state.steady_yaw_angle, paper.EQ39),
+    Check(
+        "40",
+        "yaw angle with a stiff suspension",
+        steady_state.stiff_suspension_yaw_angle,
+        paper.EQ40,
+    ),
+    Check(
+        "41",
+        "lateral balance at steady state (= 0)",
+        steady_state.lateral_balance,
+        paper.EQ41,
+        equation=True,
+    ),
+    Check("42", "lateral speed ẏ(y)", steady_state.lateral_rate, paper.EQ42),
+    Check("43", "steady convergent process y(t)", steady_state.lateral_convergence, paper.EQ43),
+    Check("44", "decay coefficient η", steady_state.decay_coefficient, paper.EQ44),
+    Check(
+        "46",
+        "steady convergent process y(t) (= Eq. 43)",
+        steady_state.lateral_convergence,
+        paper.EQ46,
+    ),
+    Check(
+        "47",
+        "steady-state line Δω(y) (= Eq. 37)",
+        steady_state.differential_wheel_speed,
+        paper.EQ47,
+    ),
 )
 
 
 def verify(check: Check) -> Result:
     """Derive the row's quantity and compare it exactly with the paper's."""
     derived = snapshot(check.derived())
-    return Result(check, derived, exactly_equal(derived, check.printed))
+    compare = same_equation if check.equation else exactly_equal
+    return Result(check, derived, compare(derived, check.printed))
 
 
 def run_checks() -> list[Result]:

@@ -202,6 +202,21 @@ def load_model(
     )
 
 
+def load_analysis(generated_dir: str | os.PathLike | None = None) -> ModuleType:
+    """``generated/analysis.py``: the derived closed forms (Eqs. 34–47, divergence boundary)."""
+    folder = generated_directory(generated_dir)
+    manifest = read_manifest(folder)
+    entry = manifest.get("analysis")
+    if entry is None:
+        raise GeneratedCodeError(
+            f"{folder / 'manifest.json'} lists no analysis module: run `make generate`"
+        )
+    return _import(
+        _verified(folder, {"files": {entry["file"]: entry["sha256"]}}, entry["file"]),
+        "irw_generated_analysis",
+    )
+
+
 def _check_module(module: ModuleType, entry: dict, path: Path) -> None:
     if (
         module.EQUATIONS_SHA256 != entry["equations_sha256"]

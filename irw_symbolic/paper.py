@@ -38,6 +38,7 @@ from .symbols import (
     psi_ddot,
     psi_dot,
     r_0,
+    t,
     theta_ddot,
     theta_dot,
     v,
@@ -171,3 +172,49 @@ EQ48_yaw = (
 EQ48_wheels = (
     I_W * theta_ddot + r_0**2 * k_11 / v * theta_dot - b * r_0 * k_11 / v * psi_dot - lam * k_11 * y
 )
+
+
+# --- Section 2.5, steady states -----------------------------------------------------------
+t_s = sp.Symbol("t_s", real=True)
+y_s = sp.Symbol("y_s", real=True)  # y(t_s)
+delta_omega = sp.Symbol("delta_omega", real=True)
+
+# Eq. (33): rolling condition of the left wheel (= 0); the right wheel's, as Eq. (35) implies.
+EQ33 = omega_L * (r_0 - lam * y) - (v + b * psi_dot)
+EQ33_right = omega_R * (r_0 + lam * y) - (v - b * psi_dot)
+
+# Eqs. (34)-(35): steady wheel speeds, with the yaw rate and (right-hand forms) without it.
+EQ34_with_yaw_rate = (v + b * psi_dot) / (r_0 - lam * y)
+EQ34 = v / (r_0 - lam * y)
+EQ35 = v / (r_0 + lam * y)
+
+# Eq. (36): Taylor expansions at y = 0, to third order as printed.
+_u = lam * y / r_0
+EQ36_left = v / r_0 * (1 + _u + _u**2 + _u**3)
+EQ36_right = v / r_0 * (1 - _u + _u**2 - _u**3)
+
+# Eq. (37) = Eq. (47): the differential rotational speed at steady state.
+EQ37 = 2 * lam * v / r_0**2 * y
+EQ47 = EQ37
+
+# Eq. (38): the yaw equation at steady state (= 0).
+EQ38 = K_psi * psi - _weight * lam * b * psi + lam * J_Wy / b * y_dot * (omega_L + omega_R)
+
+# Eq. (39): the steady yaw angle.
+EQ39 = -lam * J_Wy * (omega_L + omega_R) / (b * (K_psi - _weight * lam * b)) * y_dot
+
+# Eq. (40).
+EQ40 = sp.Integer(0)
+
+# Eq. (41): the lateral equation at steady state (= 0).
+EQ41 = k_22 * y_dot / v + k_22 * y_dot / v + _weight * lam / b * y
+
+# Eq. (42): the lateral speed against the lateral displacement.
+EQ42 = -lam * v * _weight / (2 * b * k_22) * y
+
+# Eqs. (43), (46): the steady convergent process.
+EQ43 = y_s * sp.exp(-lam * v * _weight / (2 * b * k_22) * (t - t_s))
+EQ46 = EQ43
+
+# Eq. (44): the decay coefficient.
+EQ44 = -lam * v * _weight / (2 * b * k_22)

@@ -29,30 +29,59 @@ import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 
-#: Every parameter name of the contract (DESIGN.md), in its order.
-PARAMETER_NAMES = (
-    "m_C", "m_W", "J_Cx", "J_Cz", "J_Wx", "J_Wy", "J_Wz", "b", "v", "r_0", "lambda",
-    "k_11", "k_22", "g", "F_Lz", "F_Rz", "K_psi", "C_psi",
-)  # fmt: skip
+#: Every parameter of the contract (DESIGN.md), in its order, with its physical constraint:
+#: ``positive`` (masses, inertias, lengths, speed, g, creep coefficients), ``nonnegative``
+#: (yaw suspension, extra loads) or ``conicity`` (real, |λ| < 1).
+CONSTRAINTS: dict[str, str] = {
+    "m_C": "positive", "m_W": "positive", "J_Cx": "positive", "J_Cz": "positive",
+    "J_Wx": "positive", "J_Wy": "positive", "J_Wz": "positive", "b": "positive",
+    "v": "positive", "r_0": "positive", "lambda": "conicity", "k_11": "positive",
+    "k_22": "positive", "g": "positive", "F_Lz": "nonnegative", "F_Rz": "nonnegative",
+    "K_psi": "nonnegative", "C_psi": "nonnegative",
+}  # fmt: skip
+PARAMETER_NAMES = tuple(CONSTRAINTS)
 
 #: Table 1, the full-scale IRW (J_Cy = 20 kg·m² is not used by the models). The speed and the
 #: yaw suspension come from a condition (Tables 2–4); without one, v is missing and K_ψ, C_ψ 0.
 TABLE_1: dict[str, float] = {
-    "m_C": 200.0, "m_W": 75.0, "J_Cx": 35.0, "J_Cz": 30.0, "J_Wx": 5.0, "J_Wy": 8.0,
-    "J_Wz": 5.0, "b": 0.72, "r_0": 0.4, "lambda": 0.1, "k_11": 4.0e6, "k_22": 6.0e6,
-    "g": 9.81, "F_Lz": 50.0e3, "F_Rz": 50.0e3, "K_psi": 0.0, "C_psi": 0.0,
-}  # fmt: skip
+    "m_C": 200.0,
+    "m_W": 75.0,
+    "J_Cx": 35.0,
+    "J_Cz": 30.0,
+    "J_Wx": 5.0,
+    "J_Wy": 8.0,
+    "J_Wz": 5.0,
+    "b": 0.72,
+    "r_0": 0.4,
+    "lambda": 0.1,
+    "k_11": 4.0e6,
+    "k_22": 6.0e6,
+    "g": 9.81,
+    "F_Lz": 50.0e3,
+    "F_Rz": 50.0e3,
+    "K_psi": 0.0,
+    "C_psi": 0.0,
+}
 
 _RIG_TOTAL_MASS = 10.62  # kg, Table 5
 _RIG_EXTRA_LOAD = 5.0  # kg in all (Table 5, "m_z"), shared equally by the two wheels
 
 #: Table 5, the scaled rig; k_11, k_22, K_psi, C_psi and v are not given by the paper.
 SCALED_RIG: dict[str, float] = {
-    "m_C": _RIG_TOTAL_MASS - 2 * 2.92, "m_W": 2.92, "J_Cx": 5.53e-2, "J_Cz": 5.32e-2,
-    "J_Wx": 3.08e-3, "J_Wy": 3.91e-3, "J_Wz": 3.08e-3, "b": 0.083, "r_0": 0.04,
-    "lambda": 0.1, "g": 9.81, "F_Lz": _RIG_EXTRA_LOAD * 9.81 / 2,
+    "m_C": _RIG_TOTAL_MASS - 2 * 2.92,
+    "m_W": 2.92,
+    "J_Cx": 5.53e-2,
+    "J_Cz": 5.32e-2,
+    "J_Wx": 3.08e-3,
+    "J_Wy": 3.91e-3,
+    "J_Wz": 3.08e-3,
+    "b": 0.083,
+    "r_0": 0.04,
+    "lambda": 0.1,
+    "g": 9.81,
+    "F_Lz": _RIG_EXTRA_LOAD * 9.81 / 2,
     "F_Rz": _RIG_EXTRA_LOAD * 9.81 / 2,
-}  # fmt: skip
+}
 
 #: Nominal roller diameter of the rig (Table 5): wheel speed = roller speed · d_r / (2 r_0).
 ROLLER_DIAMETER = 0.6
@@ -65,10 +94,6 @@ YAW_STIFFNESSES = tuple(k * 1e3 for k in (0, 2, 5, 10, 20, 50, 100, 200, 500, 10
 YAW_DAMPINGS = tuple(c * 1e3 for c in (0, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10))
 _TABLES = {"V": ("v", SPEEDS), "S": ("K_psi", YAW_STIFFNESSES), "C": ("C_psi", YAW_DAMPINGS)}
 _TOKEN = re.compile(r"^([VSC])(\d+)$")
-
-_POSITIVE = ("m_C", "m_W", "J_Cx", "J_Cz", "J_Wx", "J_Wy", "J_Wz", "b", "r_0", "v", "g",
-             "k_11", "k_22")  # fmt: skip
-_NONNEGATIVE = ("K_psi", "C_psi", "F_Lz", "F_Rz")
 
 
 class ParameterError(ValueError):
@@ -154,11 +179,12 @@ def validate(values: Mapping[str, float], required=PARAMETER_NAMES) -> dict[str,
             raise ParameterError(f"parameter {key!r} must be a number, got {value!r}") from None
         if not math.isfinite(value):
             raise ParameterError(f"parameter {key!r} must be finite, got {value}")
-        if key in _POSITIVE and value <= 0:
+        constraint = CONSTRAINTS[key]
+        if constraint == "positive" and value <= 0:
             raise ParameterError(f"parameter {key!r} must be positive, got {value}")
-        if key in _NONNEGATIVE and value < 0:
+        if constraint == "nonnegative" and value < 0:
             raise ParameterError(f"parameter {key!r} must not be negative, got {value}")
-        if key == "lambda" and abs(value) >= 1:
+        if constraint == "conicity" and abs(value) >= 1:
             raise ParameterError(f"parameter 'lambda' must satisfy |lambda| < 1, got {value}")
         out[key] = value
     return out

@@ -114,3 +114,94 @@ def phase_3d_figure(
     ax.set_title(title)
     fig.tight_layout()
     return _save(fig, path)
+
+
+def stability_map_figure(grid: dict, title: str, path: str | Path) -> Path:
+    """One panel per speed: K_ψ × C_ψ cells coloured by the linear stability of centred running.
+
+    Red: a positive real root (divergence, derailment); orange: the oscillatory pair unstable
+    (hunting); green: stable (darker for a faster-decaying oscillation).
+    """
+    plt = _pyplot()
+    from matplotlib.colors import ListedColormap
+
+    speeds, ks, cs = grid["speeds"], grid["stiffnesses"], grid["dampings"]
+    ncols = 5
+    nrows = int(np.ceil(len(speeds) / ncols))
+    fig, axes = plt.subplots(nrows, ncols, figsize=(16, 3.4 * nrows), squeeze=False)
+    cmap = ListedColormap(["#2e7d32", "#a5d6a7", "#ff9800", "#d32f2f"])
+    for k, ax in enumerate(axes.flat):
+        if k >= len(speeds):
+            ax.axis("off")
+            continue
+        growth, divergent = grid["growth"][k], grid["divergent"][k]
+        code = np.where(divergent, 3, np.where(growth > 0, 2, np.where(growth > -0.5, 1, 0)))
+        code = np.where(np.isnan(growth) & ~divergent, 0, code)
+        ax.imshow(code, origin="lower", cmap=cmap, vmin=0, vmax=3, aspect="auto")
+        ax.set_xticks(range(len(cs)), [f"{c / 1e3:g}" for c in cs], rotation=90, fontsize=7)
+        ax.set_yticks(range(len(ks)), [f"{s / 1e3:g}" for s in ks], fontsize=7)
+        ax.set_title(f"v = {speeds[k]:g} m/s", fontsize=10)
+        if k % ncols == 0:
+            ax.set_ylabel("K_ψ (kN·m/rad)")
+        if k >= len(speeds) - ncols:
+            ax.set_xlabel("C_ψ (kN·m·s/rad)")
+    handles = [plt.Rectangle((0, 0), 1, 1, color=cmap(i)) for i in range(4)]
+    labels = [
+        "stable, oscillation decays faster than 0.5/s",
+        "stable, slowly decaying oscillation",
+        "hunting (unstable oscillatory pair)",
+        "divergence (positive real root)",
+    ]
+    fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=9)
+    fig.suptitle(title)
+    fig.tight_layout(rect=(0, 0.05, 1, 0.96))
+    return _save(fig, path)
+
+
+def root_locus_figure(
+    loci: Sequence[np.ndarray],
+    labels: Sequence[str],
+    speeds: np.ndarray,
+    title: str,
+    path: str | Path,
+    onsets: Sequence[float | None] = (),
+) -> Path:
+    """Root loci against speed: (a) the slow roots in the complex plane, (b) their real parts."""
+    plt = _pyplot()
+    fig, (ax_c, ax_r) = plt.subplots(1, 2, figsize=(13, 5.5))
+    for k, (roots, label) in enumerate(zip(loci, labels, strict=True)):
+        colour = COLOURS[k % len(COLOURS)]
+        slow = roots[:, -3:]  # rows sorted by |λ|: the last three are the slow roots
+        ax_c.scatter(slow.real.ravel(), slow.imag.ravel(), s=4, color=colour, label=label)
+        complex_part = np.where(np.abs(slow.imag) > 1e-9, slow.real, -np.inf).max(axis=1)
+        real_part = np.where(np.abs(slow.imag) <= 1e-9, slow.real, -np.inf).max(axis=1)
+        ax_r.plot(
+            speeds,
+            np.where(np.isfinite(complex_part), complex_part, np.nan),
+            color=colour,
+            label=f"{label}: oscillatory pair",
+        )
+        ax_r.plot(
+            speeds, real_part, color=colour, ls="--", lw=1, label=f"{label}: largest real root"
+        )
+        if k < len(onsets) and onsets[k]:
+            ax_r.axvline(onsets[k], color=colour, ls=":", lw=1)
+    ax_c.axvline(0, color="k", lw=0.8)
+    ax_c.set(
+        xlabel="Re λ (1/s)",
+        ylabel="Im λ (1/s)",
+        title="(a) slow roots, speed increasing along each locus",
+    )
+    ax_r.axhline(0, color="k", lw=0.8)
+    ax_r.set(
+        xlabel="v (m/s)",
+        ylabel="real part (1/s)",
+        title="(b) real parts against speed (dotted: hunting onset)",
+    )
+    ax_r.set_ylim(-4, 3)
+    for ax in (ax_c, ax_r):
+        ax.grid(True, lw=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return _save(fig, path)

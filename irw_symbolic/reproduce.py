@@ -179,6 +179,99 @@ def _mark(agrees):
     return "—" if agrees is None else ("✓" if agrees else "✗")
 
 
+ONSET_STIFFNESSES = (1, 4, 6, 7, 8, 10)  # S indices of Table 3
+ONSET_DAMPINGS = (1, 4, 6, 7, 8, 10)  # C indices of Table 4
+LOCUS_SUSPENSIONS = ("S1-C1", "S6-C1", "S6-C6", "S4-C7")
+
+
+def stability_section(folder: Path, progress) -> tuple[list[str], dict]:
+    """The stability map over Tables 2-4, root loci, and hunting onset speeds (Section 6.1)."""
+    from . import stability
+    from .loader import load_analysis
+    from .parameters import SPEEDS, YAW_DAMPINGS, YAW_STIFFNESSES, condition_values
+
+    base = resolve("table1", condition="V1")
+    lines = [
+        "## Stability of centred running (the paper's open questions, Sections 6.1 and 6.4)",
+        "",
+    ]
+    data: dict = {}
+    for model in ("g2_irw", "classical_irw"):
+        started = time.perf_counter()
+        grid = stability.stability_map(model, base, SPEEDS, YAW_STIFFNESSES, YAW_DAMPINGS)
+        seconds = time.perf_counter() - started
+        name = f"stability_map_{model}.png"
+        plotting.stability_map_figure(
+            grid, f"Linear stability, Tables 2-4 (1000 points) - {model}", folder / name
+        )
+        data[f"map_seconds_{model}"] = seconds
+        data[f"map_counts_{model}"] = {
+            "divergent": int(grid["divergent"].sum()),
+            "hunting": int(np.sum((grid["growth"] > 0) & ~grid["divergent"])),
+            "stable": int(np.sum(~(grid["growth"] > 0) & ~grid["divergent"])),
+        }
+        lines += [
+            f"![stability map {model}]({name})",
+            "",
+            f"{model}: eigenvalues of all 1000 conditions in {seconds * 1e3:.0f} ms; "
+            f"{data[f'map_counts_{model}']}.",
+            "",
+        ]
+        progress(f"stability map of {model}: 1000 conditions in {seconds * 1e3:.0f} ms")
+    k_star = float(load_analysis().divergence_stiffness(base))
+    data["divergence_stiffness"] = k_star
+    lines += [
+        "Closed form (det A, `irw_symbolic/linearisation.py`): the G2-IRW has a positive "
+        "real root at every speed and damping when "
+        f"K_ψ < λb((m_C + 2m_W)g + F_Lz + F_Rz) = {k_star:.1f} N·m/rad, the gravitational "
+        "yaw stiffness of Eq. (7). S1-S3 lie below it: at high speed the gyroscopic moment "
+        "makes the oscillation dominate (hunting), but a slow divergence remains. In the "
+        "classical model det A = 0: a zero root at every condition, so any lateral offset "
+        "is an equilibrium and never decays.",
+        "",
+    ]
+    speeds = np.geomspace(1.0, 100.0, 300)
+    loci, onsets = [], []
+    for suspension in LOCUS_SUSPENSIONS:
+        p = dict(base, **condition_values(suspension))
+        loci.append(stability.root_loci("g2_irw", p, speeds))
+        onsets.append(stability.hunting_onset_speed("g2_irw", p))
+    plotting.root_locus_figure(
+        loci,
+        list(LOCUS_SUSPENSIONS),
+        speeds,
+        "Root loci of the G2-IRW against speed, 1-100 m/s",
+        folder / "root_loci_g2_irw.png",
+        onsets,
+    )
+    lines += ["![root loci](root_loci_g2_irw.png)", ""]
+    header = "| K_ψ \\ C_ψ | " + " | ".join(
+        f"C{c} ({YAW_DAMPINGS[c - 1] / 1e3:g})" for c in ONSET_DAMPINGS
+    )
+    for model in ("g2_irw", "classical_irw"):
+        table = {}
+        lines += [
+            f"Hunting onset speed (m/s) of {model}, search range 0.5-100 m/s "
+            "(— none; ≤0.5: unstable from the start of the range):",
+            "",
+            header + " |",
+            "|---" * (len(ONSET_DAMPINGS) + 1) + "|",
+        ]
+        for si in ONSET_STIFFNESSES:
+            cells = []
+            for ci in ONSET_DAMPINGS:
+                p = dict(base, K_psi=YAW_STIFFNESSES[si - 1], C_psi=YAW_DAMPINGS[ci - 1])
+                onset = stability.hunting_onset_speed(model, p)
+                table[f"S{si}-C{ci}"] = onset
+                cells.append("—" if onset is None else ("≤0.5" if onset <= 0.5 else f"{onset:.2f}"))
+            lines.append(
+                f"| S{si} ({YAW_STIFFNESSES[si - 1] / 1e3:g}) | " + " | ".join(cells) + " |"
+            )
+        lines.append("")
+        data[f"onset_{model}"] = table
+    return lines, data
+
+
 def summary_markdown(
     results: list[tuple[Scenario, list[Outcome], dict, list[str]]], seconds: float, backend: str
 ) -> str:
@@ -256,11 +349,14 @@ def reproduce(
             extras = _measure(sc, outcomes)
             figures = _draw(sc, outcomes, folder, extras)
             results.append((sc, outcomes, extras, figures))
+        stability_lines, stability_data = stability_section(folder, progress)
         seconds = time.perf_counter() - started
-        (folder / "summary.md").write_text(summary_markdown(results, seconds, backend) + "\n")
+        text = summary_markdown(results, seconds, backend) + "\n" + "\n".join(stability_lines)
+        (folder / "summary.md").write_text(text + "\n")
         report = {
             "backend": backend,
             "seconds": seconds,
+            "stability": stability_data,
             "scenarios": {
                 sc.key: {
                     "figure": sc.figure,

@@ -31,19 +31,15 @@ from __future__ import annotations
 import sympy as sp
 from sympy.physics.vector import dynamicsymbols
 
+from .parameters import CONSTRAINTS
+
 t = dynamicsymbols._t
 """Time (the symbol SymPy's ``dynamicsymbols`` are functions of)."""
 
-# Every parameter of the contract (DESIGN.md), in the contract's order, with its assumption.
-# fmt: off
-_CONTRACT = {
-    "m_C": "positive", "m_W": "positive", "J_Cx": "positive", "J_Cz": "positive",
-    "J_Wx": "positive", "J_Wy": "positive", "J_Wz": "positive", "b": "positive",
-    "v": "positive", "r_0": "positive", "lambda": "real", "k_11": "positive",
-    "k_22": "positive", "g": "positive", "F_Lz": "nonnegative", "F_Rz": "nonnegative",
-    "K_psi": "nonnegative", "C_psi": "nonnegative",
-}
-# fmt: on
+# The parameters of the contract, in its order, with SymPy assumptions from their physical
+# constraints (one table, in the run-time module irw_symbolic.parameters).
+_ASSUMPTION = {"positive": "positive", "nonnegative": "nonnegative", "conicity": "real"}
+_CONTRACT = {name: _ASSUMPTION[c] for name, c in CONSTRAINTS.items()}
 
 #: Contract order of the parameters (DESIGN.md).
 CONTRACT_PARAMETERS: tuple[str, ...] = tuple(_CONTRACT)

@@ -11,8 +11,9 @@ CONTRACT_KEYS = {"model", "condition", "status", "motion", "t_end", "final"}
 
 
 def _irw(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "irw_symbolic", *args], capture_output=True,
-                          text=True, cwd=cwd)  # fmt: skip
+    return subprocess.run(
+        [sys.executable, "-m", "irw_symbolic", *args], capture_output=True, text=True, cwd=cwd
+    )
 
 
 def test_simulate_json_contract():
@@ -39,8 +40,21 @@ def test_simulate_reports_the_contact_time_and_writes_files(tmp_path):
 
 
 def test_simulate_classical_model_and_overrides():
-    out = _irw("simulate", "V3", "--model", "classical_irw", "--k-psi", "1e4", "--c-psi", "1e3",
-               "--json", "--backend", "scipy", "--t-end", "5")  # fmt: skip
+    out = _irw(
+        "simulate",
+        "V3",
+        "--model",
+        "classical_irw",
+        "--k-psi",
+        "1e4",
+        "--c-psi",
+        "1e3",
+        "--json",
+        "--backend",
+        "scipy",
+        "--t-end",
+        "5",
+    )
     report = json.loads(out.stdout)
     assert report["model"] == "classical_irw" and "theta_dot" in report["final"]
     assert report["parameters"]["K_psi"] == 1e4 and report["t_end"] == pytest.approx(5.0)
@@ -88,9 +102,17 @@ def test_reproduce_writes_figures_and_a_summary(tmp_path):
     assert out.returncode == 0, out.stderr
     assert "[ 54/54]" in out.stderr  # progress
     names = {p.name for p in out_dir.iterdir()}
-    assert {"summary.md", "summary.json", "fig08.png", "fig14.png", "fig17.png",
-            "fig18_g2_irw.png", "fig19_classical_irw.png", "fig20_g2_irw.png",
-            "fig21_g2_irw.png"} <= names  # fmt: skip
+    assert {
+        "summary.md",
+        "summary.json",
+        "fig08.png",
+        "fig14.png",
+        "fig17.png",
+        "fig18_g2_irw.png",
+        "fig19_classical_irw.png",
+        "fig20_g2_irw.png",
+        "fig21_g2_irw.png",
+    } <= names
     report = json.loads((out_dir / "summary.json").read_text())
     runs = [r for s in report["scenarios"].values() for r in s["runs"] if r["agrees"] is not None]
     assert runs and all(r["agrees"] for r in runs)

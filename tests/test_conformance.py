@@ -40,7 +40,11 @@ REQUIRED = {
 @pytest.mark.parametrize("check", CHECKS, ids=[f"Eq{c.number}-{c.what}" for c in CHECKS])
 def test_derived_equals_printed(check):
     derived = snapshot(check.derived())
-    assert sp.simplify(derived - check.printed) == 0
+    if check.equation:  # the same equation "= 0": the ratio is a non-zero constant of the states
+        ratio = sp.simplify(derived / check.printed)
+        assert ratio != 0 and not ratio.free_symbols & conformance._STATES
+    else:
+        assert sp.simplify(derived - check.printed) == 0
     assert verify(check).equal
 
 
@@ -48,6 +52,15 @@ def test_table_covers_every_equation_the_issue_lists():
     assert REQUIRED <= {c.number for c in CHECKS}
     assert sum(c.number == "48" for c in CHECKS) == 3
     assert {"28", "29", "30", "31"} <= {c.number for c in CHECKS}
+
+
+def test_a_wrong_equation_is_caught():
+    from irw_symbolic.conformance import same_equation
+    from irw_symbolic.steady_state import yaw_balance
+
+    assert same_equation(yaw_balance(), -3 * paper.EQ38)
+    assert not same_equation(yaw_balance(), paper.EQ38 + paper.psi)
+    assert not same_equation(yaw_balance(), paper.EQ38 * paper.y)  # a state factor is not allowed
 
 
 @pytest.mark.parametrize(

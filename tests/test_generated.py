@@ -184,6 +184,13 @@ def test_loader_errors_for_missing_and_stale_code(tmp_path):
     (copy / "g2_irw.py").write_text((copy / "g2_irw.py").read_text() + "\n# edited\n")
     with pytest.raises(GeneratedCodeError, match="stale"):
         load_model("g2_irw", "python", copy)
+    from irw_symbolic.loader import load_analysis
+
+    slope = load_analysis(copy).steady_state_slope({"lambda": 0.1, "v": 10.0, "r_0": 0.4})
+    assert slope == pytest.approx(12.5)
+    (copy / "analysis.py").write_text((copy / "analysis.py").read_text() + "\n# edited\n")
+    with pytest.raises(GeneratedCodeError, match="stale"):
+        load_analysis(copy)
     (copy / "g2_irw.casadi").unlink()
     with pytest.raises(GeneratedCodeError, match="missing"):
         load_model("g2_irw", "casadi", copy)

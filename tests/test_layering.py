@@ -19,10 +19,17 @@ DERIVATION = [
     "models",
 ]
 RUN_TIME = [
-    "irw_symbolic", "irw_symbolic.cli", "irw_symbolic.loader", "irw_symbolic.parameters",
-    "irw_symbolic.simulate", "irw_symbolic.classify", "irw_symbolic.plotting",
-    "irw_symbolic.scenarios", "irw_symbolic.reproduce", "irw_symbolic.files",
-]  # fmt: skip
+    "irw_symbolic",
+    "irw_symbolic.cli",
+    "irw_symbolic.loader",
+    "irw_symbolic.parameters",
+    "irw_symbolic.simulate",
+    "irw_symbolic.classify",
+    "irw_symbolic.plotting",
+    "irw_symbolic.scenarios",
+    "irw_symbolic.reproduce",
+    "irw_symbolic.files",
+]
 
 
 def _imports(module: str) -> set[str]:

@@ -12,10 +12,16 @@ from irw_symbolic.simulate import simulate
 
 # Figs. 8–16 as the paper describes them (Section 3).
 PAPER_MOTIONS = {
-    "V1-S1-C1": "derailment", "V1-S6-C6": "offset_running", "V1-S10-C10": "offset_running",
-    "V5-S1-C1": "derailment", "V5-S6-C6": "offset_running", "V5-S10-C10": "offset_running",
-    "V10-S1-C1": "hunting", "V10-S6-C6": "offset_running", "V10-S10-C10": "offset_running",
-}  # fmt: skip
+    "V1-S1-C1": "derailment",
+    "V1-S6-C6": "offset_running",
+    "V1-S10-C10": "offset_running",
+    "V5-S1-C1": "derailment",
+    "V5-S6-C6": "offset_running",
+    "V5-S10-C10": "offset_running",
+    "V10-S1-C1": "hunting",
+    "V10-S6-C6": "offset_running",
+    "V10-S10-C10": "offset_running",
+}
 
 
 @pytest.mark.parametrize("condition", PAPER_MOTIONS)

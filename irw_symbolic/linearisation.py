@@ -1,0 +1,80 @@
+"""Linearisation about centred running and the closed-form stability boundary.
+
+Build-time module. The state matrix A = ∂f/∂x of a model at centred running (y = ψ = 0,
+ẏ = ψ̇ = 0, ω_L = ω_R = v/r_0, θ̇ = 0), the constant term of its characteristic polynomial
+det(λI − A) = (−1)ⁿ det A, and the suspension boundary where that constant term changes sign —
+where a real eigenvalue crosses zero (the divergence, or derailment, root of Section 2.2).
+
+For the G2-IRW the boundary is K_ψ = λ b ((m_C + 2m_W) g + F_Lz + F_Rz): the yaw spring must
+outweigh the gravitational restoring moment of Eq. (7), at every speed and for any damping.
+
+Examples
+--------
+>>> from irw_symbolic.linearisation import divergence_stiffness
+>>> divergence_stiffness("g2_irw")
+b*lambda*(F_Lz + F_Rz + g*m_C + 2*g*m_W)
+"""
+
+from __future__ import annotations
+
+from functools import cache
+
+import sympy as sp
+
+from . import models
+from . import symbols as s
+
+
+def centred_running(model: models.DerivedModel) -> dict[sp.Symbol, sp.Expr]:
+    """The reference state: centred, unyawed, both wheels rolling at v/r_0 (θ̇ = 0)."""
+    rolling = s.v / s.r_0
+    values = {"omega_L": rolling, "omega_R": rolling}
+    return {x: values.get(str(x), sp.Integer(0)) for x in model.state_symbols}
+
+
+@cache
+def state_matrix(name: str) -> sp.Matrix:
+    """A = ∂f/∂x at centred running, each entry over a common denominator."""
+    model = models.derive(name)
+    jac = sp.Matrix(model.rhs).jacobian(sp.Matrix(model.state_symbols))
+    return jac.xreplace(centred_running(model)).applyfunc(sp.cancel)
+
+
+def sparse_determinant(M: sp.Matrix) -> sp.Expr:
+    """det M by Laplace expansion on placeholder symbols, then the entries put back.
+
+    The state matrices are sparse; expanding their structure first keeps the determinant a
+    small polynomial in the entries instead of a large rational expression.
+    """
+    placeholders, entries = sp.zeros(*M.shape), {}
+    for (i, j), value in sorted(M.todok().items()):
+        a = sp.Symbol(f"a_{i}_{j}")
+        placeholders[i, j] = a
+        entries[a] = value
+    return sp.factor(sp.cancel(placeholders.det(method="laplace").xreplace(entries)))
+
+
+@cache
+def characteristic_constant_term(name: str) -> sp.Expr:
+    """The constant term of det(λI − A): (−1)ⁿ det A, the product of the eigenvalues times (−1)ⁿ."""
+    A = state_matrix(name)
+    return sp.factor((-1) ** A.rows * sparse_determinant(A))
+
+
+@cache
+def divergence_stiffness(name: str = "g2_irw") -> sp.Expr | None:
+    """The yaw stiffness at which a real eigenvalue crosses zero: the root of det A in K_ψ.
+
+    Below it, det A has the sign of an odd number of positive real eigenvalues: a divergence
+    (derailment) root exists at every speed. ``None`` when det A ≡ 0 — models without the
+    gravitational restoring force (the classical one among them) have a zero eigenvalue at
+    every speed and suspension: every lateral offset is an equilibrium and never decays.
+    """
+    constant = characteristic_constant_term(name)
+    if constant == 0:
+        return None
+    numerator = sp.fraction(sp.together(constant))[0]
+    roots = sp.solve(numerator, s.K_psi)
+    if len(roots) != 1:
+        raise ArithmeticError(f"{name}: det A has {len(roots)} roots in K_psi: {roots}")
+    return sp.factor(roots[0])

@@ -1,0 +1,177 @@
+"""Steady states (Eqs. 33-47) at run time, linear stability, critical speeds, maps."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from irw_symbolic import linearisation, stability
+from irw_symbolic import symbols as s
+from irw_symbolic.loader import load_analysis
+from irw_symbolic.parameters import (
+    SPEEDS,
+    TABLE_1,
+    YAW_DAMPINGS,
+    YAW_STIFFNESSES,
+    resolve,
+    total_vertical_load,
+)
+from irw_symbolic.simulate import simulate
+from irw_symbolic.steady_state import decay_coefficient, steady_state_slope
+
+BASE = resolve(condition="V1")
+
+
+def _irw(*args):
+    return subprocess.run(
+        [sys.executable, "-m", "irw_symbolic", *args], capture_output=True, text=True
+    )
+
+
+def test_generated_closed_forms_equal_the_derivation():
+    analysis = load_analysis()
+    rng = np.random.default_rng(44)
+    for _ in range(5):
+        p = {k: v * rng.uniform(0.5, 1.5) for k, v in TABLE_1.items()} | {"v": rng.uniform(1, 45)}
+        subs = {s.P[k]: v for k, v in p.items()}
+        assert analysis.steady_state_slope(p) == pytest.approx(
+            float(steady_state_slope().subs(subs))
+        )
+        assert analysis.decay_coefficient(p) == pytest.approx(float(decay_coefficient().subs(subs)))
+        k_star = linearisation.divergence_stiffness("g2_irw").subs(subs)
+        assert analysis.divergence_stiffness(p) == pytest.approx(float(k_star))
+
+
+def test_divergence_boundary_is_the_gravitational_yaw_stiffness():
+    # the derived root of det A against the paper's Eq. (7) coefficient, typed here
+    expected = s.lam * s.b * ((s.m_C + 2 * s.m_W) * s.g + s.F_Lz + s.F_Rz)
+    assert sp.simplify(linearisation.divergence_stiffness("g2_irw") - expected) == 0
+    assert linearisation.divergence_stiffness("classical_irw") is None  # det A = 0
+
+
+@pytest.mark.parametrize("v", [1.0, 10.0, 45.0, 80.0])
+def test_divergence_root_appears_below_the_boundary_at_every_speed(v):
+    k_star = BASE["lambda"] * BASE["b"] * total_vertical_load(BASE)
+    for c in (0.0, 500.0, 1e4):
+        assert stability.modes("g2_irw", dict(BASE, v=v, K_psi=0.99 * k_star, C_psi=c)).divergent
+        assert not stability.modes(
+            "g2_irw", dict(BASE, v=v, K_psi=1.01 * k_star, C_psi=c)
+        ).divergent
+
+
+def test_named_modes_at_v10_s10_c10():
+    md = stability.modes("g2_irw", resolve(condition="V10-S10-C10"))
+    assert len(md.creep) == 3 and np.all(md.creep < -500)
+    assert md.oscillatory is not None and md.oscillatory.real < 0 and md.oscillatory.imag > 0
+    assert md.slow == pytest.approx(-0.05140, rel=1e-3)
+    assert md.slow == pytest.approx(
+        load_analysis().decay_coefficient(resolve(condition="V10")), rel=0.05
+    )
+    low = stability.modes("g2_irw", resolve(condition="V1-S1-C1"))
+    assert low.oscillatory is None and low.divergence > 1  # derailment at 1 m/s: a real root
+
+
+@pytest.mark.parametrize(("k", "c"), [(0.0, 0.0), (5e4, 0.0), (2e5, 100.0), (5e4, 500.0)])
+def test_hunting_onset_is_where_the_pair_crosses(k, c):
+    p = dict(BASE, K_psi=k, C_psi=c)
+    onset = stability.hunting_onset_speed("g2_irw", p)
+    assert onset is not None
+    below = stability.modes("g2_irw", dict(p, v=onset * (1 - 1e-5))).hunting_growth_rate
+    above = stability.modes("g2_irw", dict(p, v=onset * (1 + 1e-5))).hunting_growth_rate
+    assert below < 0 < above
+
+
+def test_no_onset_with_strong_damping_and_the_paper_counterintuitive_result():
+    assert stability.hunting_onset_speed("g2_irw", dict(BASE, K_psi=1e5, C_psi=1e3)) is None
+    # Section 5.2: a yaw spring with little damping lowers the critical speed
+    none = stability.hunting_onset_speed("g2_irw", dict(BASE, K_psi=0.0, C_psi=0.0))
+    spring = stability.hunting_onset_speed("g2_irw", dict(BASE, K_psi=1e4, C_psi=0.0))
+    assert spring < none
+
+
+def _yaw_amplitude(run, t0, t1):
+    window = (run.t >= t0) & (run.t <= t1)
+    return float(np.max(np.abs(run["psi"][window])))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("k", "c", "t_end"), [(2e5, 100.0, 40.0), (1e5, 100.0, 40.0), (1e5, 0.0, 400.0)]
+)
+def test_simulation_decays_below_and_grows_above_the_onset(k, c, t_end):
+    p = dict(BASE, K_psi=k, C_psi=c)
+    onset = stability.hunting_onset_speed("g2_irw", p)
+    ratios = {}
+    for factor in (0.9, 1.1):
+        run = simulate(
+            "g2_irw", dict(p, v=factor * onset), t_end=t_end, backend="casadi", flange_clearance=1.0
+        )
+        assert run.status == "completed"
+        span = t_end / 5
+        ratios[factor] = _yaw_amplitude(run, t_end - span, t_end) / _yaw_amplitude(
+            run, 2.0, 2.0 + span
+        )
+    assert ratios[0.9] < 0.9 and ratios[1.1] > 1.1
+
+
+def test_stability_map_of_the_1000_conditions():
+    grid = stability.stability_map("g2_irw", BASE, SPEEDS, YAW_STIFFNESSES, YAW_DAMPINGS)
+    assert grid["growth"].shape == grid["divergent"].shape == (10, 10, 10)
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        i, j, k = rng.integers(0, 10, 3)
+        md = stability.modes(
+            "g2_irw", dict(BASE, v=SPEEDS[i], K_psi=YAW_STIFFNESSES[j], C_psi=YAW_DAMPINGS[k])
+        )
+        assert md.divergent == grid["divergent"][i, j, k]
+        if md.oscillatory is not None:
+            assert grid["growth"][i, j, k] == pytest.approx(
+                md.oscillatory.real, rel=1e-9, abs=1e-12
+            )
+    assert grid["divergent"][:, :3, :].all() and not grid["divergent"][:, 3:, :].any()
+
+
+def test_stability_command():
+    out = _irw("stability", "--k-psi", "5e4", "--c-psi", "0", "--json")
+    report = json.loads(out.stdout)
+    assert {"hunting_onset_speed", "divergence", "divergence_stiffness"} <= set(report)
+    assert report["hunting_onset_speed"] == pytest.approx(14.958, rel=1e-3)
+    assert report["divergence"] == [] and report["divergence_stiffness"] == pytest.approx(7447.212)
+    out = _irw("stability", "--k-psi", "0", "--json")
+    report = json.loads(out.stdout)
+    assert report["divergent_at_every_speed"] and report["divergence"] == [[0.5, 100.0]]
+    bad = _irw("stability", "--k-psi", "-1")
+    assert bad.returncode == 2 and "'K_psi' must not be negative" in bad.stderr
+    bad = _irw("stability", "--v-min", "5", "--v-max", "1")
+    assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
+
+
+def test_steady_state_command_against_the_papers_numbers():
+    out = json.loads(_irw("steady-state", "--v", "10", "--json").stdout)
+    assert out["slope"] == pytest.approx(12.5) and out["eta"] == pytest.approx(-0.0119715, rel=1e-5)
+    # Section 5.3: the theoretical slope of the rig at 575 r/min is 301.1
+    rig = json.loads(
+        _irw("steady-state", "--params", "scaled_rig", "--wheel-speed-rpm", "575", "--json").stdout
+    )
+    assert rig["slope"] == pytest.approx(301.1, abs=0.05) and rig["eta"] is None
+    # Section 6.2: 0.5 r/min of Δω at 620 r/min corresponds to y = 0.162 mm
+    rig = json.loads(
+        _irw(
+            "steady-state",
+            "--params",
+            "scaled_rig",
+            "--wheel-speed-rpm",
+            "620",
+            "--delta-omega-rpm",
+            "0.5",
+            "--json",
+        ).stdout
+    )
+    assert rig["y"] == pytest.approx(0.162e-3, abs=0.001e-3)
+    bad = _irw("steady-state", "--v", "10", "--wheel-speed-rpm", "100")
+    assert bad.returncode == 2 and "either --v or --wheel-speed-rpm" in bad.stderr
+    bad = _irw("steady-state", "--wheel-speed-rpm", "-3")
+    assert bad.returncode == 2 and "must be positive" in bad.stderr
