@@ -36,6 +36,7 @@ notebooks: $(STAMP)          ## execute every notebook in notebooks/ in place
 	$(BIN)/python -m irw_symbolic.notebook_runner notebooks/*.ipynb
 
 bench: $(STAMP)              ## benchmarks (not part of make test): writes out/bench.json
+	@$(BIN)/python -c "import pydy" 2>/dev/null || $(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[bench]' $(PINS)
 	$(BIN)/python -m irw_symbolic.benchmark --out out/bench.json
 
 clean:

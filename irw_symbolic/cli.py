@@ -77,6 +77,7 @@ def _cmd_simulate(args) -> int:
         t_end=args.t_end,
         backend=args.backend,
         flange_clearance=args.flange_clearance,
+        flange_lead=args.flange_lead,
     )
     result = classify(run)
     if args.csv:
@@ -211,6 +212,105 @@ def _cmd_stability(args) -> int:
     return 0
 
 
+def _float_list(text: str, option: str) -> list[float]:
+    try:
+        values = [float(item) for item in text.split(",") if item.strip()]
+    except ValueError:
+        raise UsageError(f"{option} takes comma-separated numbers, got {text!r}") from None
+    if not values:
+        raise UsageError(f"{option} is empty")
+    return values
+
+
+def _cmd_sweep(args) -> int:
+    from . import sweep as sw
+    from .loader import read_manifest
+
+    if args.model not in read_manifest().get("models", {}):
+        raise UsageError(f"unknown model {args.model!r}")
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"--workers must be at least 1, got {args.workers}")
+    if args.t_end <= 0:
+        raise UsageError(f"--t-end must be positive, got {args.t_end}")
+    values = [args.v, args.s, args.c]
+    if args.conditions and any(values):
+        raise UsageError("give either --conditions or --v/--s/--c, not both")
+    if any(values):
+        if not all(values):
+            raise UsageError("--v, --s and --c go together (comma-separated SI values)")
+        conditions = sw.value_conditions(
+            *(_float_list(t, o) for t, o in zip(values, ("--v", "--s", "--c"), strict=True))
+        )
+    elif args.conditions and args.conditions.lower() != "all":
+        conditions = sw.named_conditions(args.conditions.split(","))
+    else:
+        conditions = sw.table_conditions()
+    if args.atlas and not args.atlas.lower().endswith(".png"):
+        raise UsageError(f"--atlas must name a .png file, got {args.atlas}")
+    out = Path(args.out)
+    started = time.perf_counter()
+    try:
+        rows = sw.sweep(
+            conditions,
+            args.model,
+            t_end=args.t_end,
+            y0=args.y0,
+            backend=args.backend,
+            out=out,
+            resume=args.resume,
+            workers=args.workers,
+            flange_lead=args.flange_lead,
+        )
+    except KeyboardInterrupt:
+        print(
+            f"irw sweep: interrupted; the finished conditions are in {out} (rerun with --resume)",
+            file=sys.stderr,
+        )
+        return 130
+    elapsed = time.perf_counter() - started
+    all_rows = sw.read_rows(out)
+    counts: dict[str, int] = {}
+    for row in all_rows:
+        counts[row["status"]] = counts.get(row["status"], 0) + 1
+    print(f"{len(rows)} conditions run in {elapsed:.1f} s, {len(all_rows)} rows in {out}: {counts}")
+    if args.atlas:
+        from . import plotting, stability
+        from .loader import load_analysis
+        from .parameters import resolve
+
+        base = resolve(condition="V1")
+        speeds = sorted({r["v"] for r in all_rows})
+        ks = sorted({r["K_psi"] for r in all_rows})
+        cs = sorted({r["C_psi"] for r in all_rows})
+        grid = stability.stability_map(args.model, base, speeds, ks, cs)
+        k_star = load_analysis().divergence_stiffness(base) if "g2" in args.model else None
+        plotting.atlas_figure(
+            all_rows,
+            f"Sweep atlas of {args.model}, {args.t_end:g} s from y0 = {args.y0 * 1e3:g} mm",
+            args.atlas,
+            grid,
+            k_star,
+        )
+        print(f"atlas written to {args.atlas}")
+    return 0
+
+
+def _add_run_options(parser):
+    """Options of a single run, shared by ``simulate`` and ``sweep``."""
+    parser.add_argument("--t-end", type=float, default=10.0, help="end time, s (default 10)")
+    parser.add_argument(
+        "--y0", type=float, default=0.005, help="initial lateral displacement, m (default 0.005)"
+    )
+    parser.add_argument("--backend", choices=("casadi", "scipy"), default="casadi")
+    parser.add_argument(
+        "--flange-lead",
+        type=float,
+        default=0.0,
+        help="m ahead of the axle where the flange meets the rail: contact at "
+        "|y| + lead·|psi| = clearance (default 0, the paper's criterion)",
+    )
+
+
 def _add_parameter_options(parser):
     parser.add_argument(
         "--params",
@@ -242,11 +342,7 @@ def build_parser() -> argparse.ArgumentParser:
         default="g2_irw",
         help="g2_irw (default), classical_irw or an ablation (see generated/manifest.json)",
     )
-    sim.add_argument("--t-end", type=float, default=10.0, help="end time, s (default 10)")
-    sim.add_argument(
-        "--y0", type=float, default=0.005, help="initial lateral displacement, m (default 0.005)"
-    )
-    sim.add_argument("--backend", choices=("casadi", "scipy"), default="casadi")
+    _add_run_options(sim)
     sim.add_argument(
         "--flange-clearance",
         type=float,
@@ -286,6 +382,19 @@ def build_parser() -> argparse.ArgumentParser:
     )
     stab.add_argument("--json", action="store_true", help="print one JSON object")
     stab.set_defaults(func=_cmd_stability)
+
+    swp = sub.add_parser("sweep", help="simulate many conditions (all of Tables 2-4 by default)")
+    swp.add_argument("--model", default="g2_irw")
+    _add_run_options(swp)
+    swp.add_argument("--conditions", help="comma-separated names (V1-S1-C1,...) or 'all' (default)")
+    swp.add_argument("--v", help="comma-separated speeds, m/s (with --s and --c: a grid of values)")
+    swp.add_argument("--s", help="comma-separated yaw stiffnesses, N·m/rad")
+    swp.add_argument("--c", help="comma-separated yaw dampings, N·m·s/rad")
+    swp.add_argument("--workers", type=int, help="processes (default: the number of cores)")
+    swp.add_argument("--out", default="out/sweep.csv", help="CSV file (default out/sweep.csv)")
+    swp.add_argument("--resume", action="store_true", help="skip the conditions already in --out")
+    swp.add_argument("--atlas", metavar="FILE.png", help="draw the atlas figure")
+    swp.set_defaults(func=_cmd_sweep)
 
     rep = sub.add_parser("reproduce", help="run the paper's scenarios, write figures and a summary")
     rep.add_argument("--out", type=Path, default=Path("out/reproduce"), help="output folder")

@@ -116,6 +116,17 @@ def phase_3d_figure(
     return _save(fig, path)
 
 
+def _suspension_axes(ax, ks, cs, v, index, n_panels, ncols) -> None:
+    """Label one K_ψ × C_ψ panel of a per-speed grid (cells by table index, values in k-units)."""
+    ax.set_xticks(range(len(cs)), [f"{c / 1e3:g}" for c in cs], rotation=90, fontsize=7)
+    ax.set_yticks(range(len(ks)), [f"{k / 1e3:g}" for k in ks], fontsize=7)
+    ax.set_title(f"v = {v:g} m/s", fontsize=10)
+    if index % ncols == 0:
+        ax.set_ylabel("K_ψ (kN·m/rad)")
+    if index >= n_panels - ncols:
+        ax.set_xlabel("C_ψ (kN·m·s/rad)")
+
+
 def stability_map_figure(grid: dict, title: str, path: str | Path) -> Path:
     """One panel per speed: K_ψ × C_ψ cells coloured by the linear stability of centred running.
 
@@ -138,13 +149,7 @@ def stability_map_figure(grid: dict, title: str, path: str | Path) -> Path:
         code = np.where(divergent, 3, np.where(growth > 0, 2, np.where(growth > -0.5, 1, 0)))
         code = np.where(np.isnan(growth) & ~divergent, 0, code)
         ax.imshow(code, origin="lower", cmap=cmap, vmin=0, vmax=3, aspect="auto")
-        ax.set_xticks(range(len(cs)), [f"{c / 1e3:g}" for c in cs], rotation=90, fontsize=7)
-        ax.set_yticks(range(len(ks)), [f"{s / 1e3:g}" for s in ks], fontsize=7)
-        ax.set_title(f"v = {speeds[k]:g} m/s", fontsize=10)
-        if k % ncols == 0:
-            ax.set_ylabel("K_ψ (kN·m/rad)")
-        if k >= len(speeds) - ncols:
-            ax.set_xlabel("C_ψ (kN·m·s/rad)")
+        _suspension_axes(ax, ks, cs, speeds[k], k, len(speeds), ncols)
     handles = [plt.Rectangle((0, 0), 1, 1, color=cmap(i)) for i in range(4)]
     labels = [
         "stable, oscillation decays faster than 0.5/s",
@@ -204,4 +209,75 @@ def root_locus_figure(
         ax.legend(fontsize=8)
     fig.suptitle(title)
     fig.tight_layout()
+    return _save(fig, path)
+
+
+MOTION_COLOURS = {
+    "derailment": "#d32f2f",
+    "hunting": "#ff9800",
+    "offset_running": "#1976d2",
+    "centered_running": "#2e7d32",
+}
+
+
+def atlas_figure(
+    rows: Sequence[dict],
+    title: str,
+    path: str | Path,
+    stability_grid: dict | None = None,
+    divergence_stiffness: float | None = None,
+) -> Path:
+    """The sweep atlas: one panel per speed, K_ψ × C_ψ cells coloured by the simulated motion.
+
+    Over it, from the linear analysis: the boundary of the region where the oscillatory pair is
+    unstable (solid black, the hunting onset at that speed) and the divergence stiffness
+    (dashed: below it a real root is positive at every speed).
+    """
+    plt = _pyplot()
+    from matplotlib.colors import ListedColormap
+
+    speeds = sorted({r["v"] for r in rows})
+    ks = sorted({r["K_psi"] for r in rows})
+    cs = sorted({r["C_psi"] for r in rows})
+    motions = list(MOTION_COLOURS)
+    cmap = ListedColormap([MOTION_COLOURS[m] for m in motions])
+    ncols = min(5, len(speeds))
+    nrows = int(np.ceil(len(speeds) / ncols))
+    fig, axes = plt.subplots(nrows, ncols, figsize=(3.3 * ncols, 3.3 * nrows + 0.8), squeeze=False)
+    for n, ax in enumerate(axes.flat):
+        if n >= len(speeds):
+            ax.axis("off")
+            continue
+        v = speeds[n]
+        code = np.full((len(ks), len(cs)), np.nan)
+        for r in rows:
+            if r["v"] == v:
+                code[ks.index(r["K_psi"]), cs.index(r["C_psi"])] = motions.index(r["motion"])
+        ax.imshow(
+            code, origin="lower", cmap=cmap, vmin=-0.5, vmax=len(motions) - 0.5, aspect="auto"
+        )
+        if stability_grid is not None and v in list(stability_grid["speeds"]):
+            growth = stability_grid["growth"][list(stability_grid["speeds"]).index(v)]
+            unstable = np.where(np.isnan(growth), -1.0, growth)
+            if (unstable > 0).any() and (unstable <= 0).any():
+                ax.contour(
+                    np.arange(len(cs)),
+                    np.arange(len(ks)),
+                    unstable,
+                    levels=[0.0],
+                    colors="k",
+                    linewidths=1.5,
+                )
+        if divergence_stiffness is not None and ks[0] < divergence_stiffness < ks[-1]:
+            i = int(np.searchsorted(ks, divergence_stiffness))
+            frac = (i - 1) + (divergence_stiffness - ks[i - 1]) / (ks[i] - ks[i - 1])
+            ax.axhline(frac, color="k", ls="--", lw=1.2)
+        _suspension_axes(ax, ks, cs, v, n, len(speeds), ncols)
+    handles = [plt.Rectangle((0, 0), 1, 1, color=MOTION_COLOURS[m]) for m in motions]
+    handles += [plt.Line2D([], [], color="k", lw=1.5), plt.Line2D([], [], color="k", ls="--")]
+    labels = [m.replace("_", " ") for m in motions]
+    labels += ["linear hunting boundary", "divergence stiffness λbW"]
+    fig.legend(handles, labels, loc="lower center", ncol=6, fontsize=9)
+    fig.suptitle(title)
+    fig.tight_layout(rect=(0, 0.06, 1, 0.95))
     return _save(fig, path)

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import csv
 import math
+import threading
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -142,12 +143,20 @@ def initial_state(model: GeneratedModel, parameters: Mapping[str, float], y0=DEF
 class _Limits:
     """The terminal event functions g(x) (a sign change from + to − stops the run)."""
 
-    def __init__(self, model, parameters, clearance, speed_margin):
+    def __init__(self, model, parameters, clearance, speed_margin, lead=0.0):
         self.iy = model.state_index("y")
+        self.ipsi = model.state_index("psi")
         self.ipd = model.state_index("psi_dot")
         self.clearance = clearance
         v, b = parameters["v"], parameters["b"]
-        kinds = [("flange_contact", lambda x: self.clearance - np.abs(x[self.iy]))]
+        if lead:
+            flange = lambda x: clearance - np.abs(x[self.iy]) - lead * np.abs(x[self.ipsi])  # noqa: E731
+        else:
+            flange = lambda x: clearance - np.abs(x[self.iy])  # noqa: E731
+        kinds = [("flange_contact", flange)]
+        self.lead, self.margin = lead, speed_margin
+        self.creep = model.creep_at_wheel_speed
+        self.key = (clearance, lead, speed_margin, self.creep)
         if model.creep_at_wheel_speed:
             floor = speed_margin * v
             kinds += [
@@ -157,7 +166,26 @@ class _Limits:
         self.kinds = kinds
 
     def values(self, x):
+        """The margins g(x), one row per limit (x may be one state or a block of columns)."""
         return np.array([g(x) for _, g in self.kinds])
+
+    def inside_symbolic(self, x, p, model):
+        """A CasADi condition: x is short of the freezing region beyond the limits.
+
+        The wheel speeds v ± bψ̇ are read from the parameter vector ``p`` (their symbols), so one
+        integrator serves every parameter set.
+        """
+        import casadi as ca
+
+        y, psi, psi_dot = x[self.iy], x[self.ipsi], x[self.ipd]
+        inside = ca.fabs(y) + self.lead * ca.fabs(psi) < 1.1 * self.clearance
+        if self.creep:
+            v, b = p[model.parameters.index("v")], p[model.parameters.index("b")]
+            floor = 0.5 * self.margin * v
+            inside = ca.logic_and(
+                inside, ca.logic_and(v + b * psi_dot > floor, v - b * psi_dot > floor)
+            )
+        return inside
 
 
 def _output_grid(t_end: float, output_step: float | None) -> np.ndarray:
@@ -176,6 +204,7 @@ def simulate(
     *,
     y0: float = DEFAULT_Y0,
     flange_clearance: float = FLANGE_CLEARANCE,
+    flange_lead: float = 0.0,
     speed_margin: float = SPEED_MARGIN,
     rtol: float = RTOL,
     atol: float = ATOL,
@@ -198,6 +227,11 @@ def simulate(
         SciPy Radau with the generated analytic Jacobian, or CasADi CVODES.
     flange_clearance : float
         |y| at which flange contact begins, m.
+    flange_lead : float
+        Longitudinal distance (m) ahead of the axle at which the leading flange would touch
+        the rail. With a positive lead, flange contact begins at |y| + lead·|ψ| = clearance:
+        a yawed wheelset reaches the rail earlier. 0 by default (the paper's |y| criterion,
+        Fig. 7).
     speed_margin : float
         Fraction of v below which a wheel speed v ± bψ̇ stops the run.
     rtol, atol : float
@@ -211,6 +245,8 @@ def simulate(
         raise ValueError(f"t_end must be positive, got {t_end}")
     if not flange_clearance > 0:
         raise ValueError(f"the flange clearance must be positive, got {flange_clearance}")
+    if not flange_lead >= 0:
+        raise ValueError(f"the flange lead must not be negative, got {flange_lead}")
     loaded = (
         load_model(model, "casadi" if backend == "casadi" else "python")
         if isinstance(model, str)
@@ -230,7 +266,7 @@ def simulate(
             raise ValueError(
                 f"x0 must have {len(loaded.states)} entries {loaded.states}, got {start.shape}"
             )
-    limits = _Limits(loaded, parameters, flange_clearance, speed_margin)
+    limits = _Limits(loaded, parameters, flange_clearance, speed_margin, flange_lead)
     if np.any(limits.values(start) <= 0):
         raise ValueError(
             f"the initial state is outside the model's validity: |y| < {flange_clearance} m "
@@ -306,9 +342,15 @@ def _scipy(model, p, start, grid, limits, rtol, atol):
 
 
 class _CasadiIntegrators:
-    """CVODES over a chunk of output steps, and over a scaled sub-interval for event location."""
+    """CVODES over the whole output grid, over a chunk of it, and over a scaled sub-interval.
 
-    def __init__(self, model, n_p, dt, steps, rtol, atol):
+    Beyond the validity limits the dynamics are frozen (ẋ = 0) a little past each limit — past
+    the flange clearance by 10 %, or below half the wheel-speed margin. Nothing integrated
+    there is kept (the run stops at the limit, located with the true dynamics before it), but
+    it keeps CVODES from grinding into the creep singularity after a flange contact.
+    """
+
+    def __init__(self, model, n_p, dt, steps, rtol, atol, total_steps, limits):
         import casadi as ca
 
         n = len(model.states)
@@ -317,17 +359,22 @@ class _CasadiIntegrators:
         opts = {
             "abstol": atol,
             "reltol": rtol,
-            "max_num_steps": 200000,
+            "max_num_steps": 20000,
             "disable_internal_warnings": True,
+            "show_eval_warnings": False,
         }
-        ode = model.function(x, p)
-        self.chunk = ca.integrator(
-            "chunk", "cvodes", {"x": x, "p": p, "ode": ode}, 0.0, dt * np.arange(1, steps + 1), opts
-        )
+        ode = ca.if_else(limits.inside_symbolic(x, p, model), model.function(x, p), 0)
+        dae = {"x": x, "p": p, "ode": ode}
+        grid = dt * np.arange(1, total_steps + 1)
+        self.whole = ca.integrator("whole", "cvodes", dae, 0.0, grid, opts)
+        self.chunk = ca.integrator("chunk", "cvodes", dae, 0.0, grid[:steps], opts)
         tau = ca.SX.sym("tau")
-        self.partial = ca.integrator(
-            "partial", "cvodes", {"x": x, "p": ca.vertcat(p, tau), "ode": tau * ode}, 0.0, 1.0, opts
-        )
+        scaled = {"x": x, "p": ca.vertcat(p, tau), "ode": tau * ode}
+        self.partial = ca.integrator("partial", "cvodes", scaled, 0.0, 1.0, opts)
+
+    def across(self, x, p):
+        """The whole output grid in one CVODES call (one start-up of the multistep method)."""
+        return np.asarray(self.whole(x0=x, p=p)["xf"])
 
     def advance(self, x, p):
         return np.asarray(self.chunk(x0=x, p=p)["xf"])
@@ -343,62 +390,141 @@ class _CasadiIntegrators:
             return None
 
 
-def _casadi(model, p, start, grid, limits, rtol, atol, steps_per_chunk=50):
+_CACHE = threading.local()
+
+
+def _integrators(model, n_p, dt, steps, rtol, atol, total_steps, limits) -> _CasadiIntegrators:
+    """CVODES integrators, built once per thread, model, output step, chunk and tolerances.
+
+    Per thread: a CasADi Function must not be evaluated from two threads at once.
+    """
+    cache = _CACHE.__dict__.setdefault("integrators", {})
+    key = (
+        model.name,
+        model.equations_sha256,
+        n_p,
+        float(dt),
+        steps,
+        rtol,
+        atol,
+        total_steps,
+        limits.key,
+    )
+    if key not in cache:
+        cache[key] = _CasadiIntegrators(model, n_p, dt, steps, rtol, atol, total_steps, limits)
+    return cache[key]
+
+
+def _casadi(model, p, start, grid, limits, rtol, atol, steps_per_chunk=100):
+    """CVODES over the output grid, stopping at the first validity limit.
+
+    First the whole grid in one call — a multistep method restarted at every chunk spends most
+    of its steps starting up again. The states past the first output step outside the validity
+    region are discarded, and the limit is located from the last valid output step. Where
+    CVODES cannot integrate the whole grid (a singularity beyond a limit), the run is retaken
+    chunk by chunk.
+    """
     dt = grid[1] - grid[0]
-    integrators = _CasadiIntegrators(model, len(p), dt, steps_per_chunk, rtol, atol)
-    columns, times = [start], [0.0]
-    k = 0
-    while k < len(grid) - 1:
+    n_steps = len(grid) - 1
+    integrators = _integrators(model, len(p), dt, steps_per_chunk, rtol, atol, n_steps, limits)
+    try:
+        block = integrators.across(start, p)
+    except RuntimeError:
+        return _casadi_chunks(integrators, p, start, grid, limits, steps_per_chunk)
+    return _settle(
+        integrators, p, limits, list(grid[:1]), [start[:, None]], block, grid, 0, n_steps, dt
+    )
+
+
+def _settle(integrators, p, limits, times, blocks, block, grid, k, steps, dt):
+    """Append the valid part of ``block`` (output steps k+1...); locate a crossed limit.
+
+    Returns the finished run when the block left the validity region or ended early, None
+    when the whole block was valid and complete.
+    """
+    finite = np.all(np.isfinite(block), axis=0)
+    inside = finite & np.all(limits.values(block) > 0, axis=0)
+    first_bad = int(np.argmin(inside)) if not inside.all() else block.shape[1]
+    if first_bad:
+        blocks.append(block[:, :first_bad])
+        times.extend(grid[k + 1 : k + 1 + first_bad])
+    x = np.hstack(blocks)
+    if first_bad == block.shape[1] == steps:
+        return None if k + steps < len(grid) - 1 else _finish(times, [x], "completed", "")
+    if first_bad < block.shape[1] and not finite[first_bad]:
+        return _finish(times, [x], "non_finite", "the state stopped being finite")
+    failed = first_bad == block.shape[1]  # CVODES stopped before the end of the block
+    return _locate(integrators, p, limits, times, [x], dt, failed=failed)
+
+
+def _casadi_chunks(integrators, p, start, grid, limits, steps_per_chunk):
+    dt = grid[1] - grid[0]
+    times, blocks = list(grid[:1]), [start[:, None]]
+    k, x = 0, start
+    while True:
         steps = min(steps_per_chunk, len(grid) - 1 - k)
         try:
-            block = integrators.advance(columns[-1], p)[:, :steps]
+            block = integrators.advance(x, p)[:, :steps]
         except RuntimeError:
-            block = None  # retake the chunk one output step at a time to find where it fails
-        for j in range(steps):
-            if block is not None:
-                x_next = block[:, j]
-            else:
-                x_next = integrators.within_or_none(columns[-1], p, dt)
-                if x_next is None:
-                    return _locate(integrators, p, limits, times, columns, dt, failed=True)
-            if not np.all(np.isfinite(x_next)):
-                return _finish(times, columns, "non_finite", "the state stopped being finite")
-            if np.any(limits.values(x_next) <= 0):
-                return _locate(integrators, p, limits, times, columns, dt)
-            columns.append(x_next)
-            times.append(grid[k + j + 1])
+            block = _step_by_step(integrators, x, p, dt, steps)
+        done = _settle(integrators, p, limits, times, blocks, block, grid, k, steps, dt)
+        if done is not None:
+            return done
+        x = block[:, -1]
         k += steps
-    return _finish(times, columns, "completed", "")
+
+
+def _step_by_step(integrators, x, p, dt, steps) -> np.ndarray:
+    """A chunk CVODES could not integrate in one go, retaken one output step at a time.
+
+    Returns the steps it could integrate (possibly fewer than asked: the run then ends there).
+    """
+    out = []
+    for _ in range(steps):
+        x = integrators.within_or_none(x, p, dt)
+        if x is None:
+            break
+        out.append(x)
+        if not np.all(np.isfinite(x)):
+            break
+    return np.column_stack(out) if out else np.empty((len(x) if x is not None else 0, 0))
 
 
 def _locate(integrators, p, limits, times, columns, dt, failed=False):
     """Find the first limit crossed within the next output step, to the integrator's accuracy.
 
-    Where CVODES cannot integrate the whole step (``failed``), a duration it cannot reach
-    counts as beyond every limit; if no limit is crossed before that, the run is a
-    ``solver_failure``.
+    ``columns`` holds the trajectory so far as one (n, len(times)) array. Where CVODES cannot
+    integrate the whole step (``failed``), a duration it cannot reach counts as beyond every
+    limit; if no limit is reached before that, the run is a ``solver_failure``.
     """
-    x_a = columns[-1]
+    x = columns[-1]
+    x_a = x[:, -1]
 
     def margins(duration):
-        x = integrators.within_or_none(x_a, p, duration)
-        return np.full(len(limits.kinds), -1.0) if x is None else limits.values(x)
+        state = integrators.within_or_none(x_a, p, duration)
+        return np.full(len(limits.kinds), -1.0) if state is None else limits.values(state)
 
     end = margins(dt)
     hits = []
     for i in np.flatnonzero(end <= 0):
         tau = brentq(lambda d, i=i: margins(d)[i], 0.0, dt, xtol=1e-9, rtol=1e-12)
         hits.append((tau, i))
+    if not hits:
+        return _finish(times, [x], "solver_failure", "CVODES could not continue")
     tau, i = min(hits)
     x_event = integrators.within_or_none(x_a, p, tau)
     scale = max(1e-12, abs(limits.values(x_a)[i]))
-    if x_event is None or limits.values(x_event)[i] > 1e-6 * scale:
+    reached = x_event is not None and limits.values(x_event)[i] <= 1e-6 * scale
+    if failed and not reached:
         # what stopped the search was CVODES failing, not a limit being reached
-        return _finish(times, columns, "solver_failure", "CVODES could not continue")
-    columns.append(x_event)
-    times.append(times[-1] + tau)
-    return _finish(times, columns, limits.kinds[i][0], "")
+        return _finish(times, [x], "solver_failure", "CVODES could not continue")
+    if x_event is None:
+        return _finish(times, [x], "solver_failure", "CVODES could not continue")
+    return _finish(
+        [*times, times[-1] + tau], [np.column_stack([x, x_event])], limits.kinds[i][0], ""
+    )
 
 
 def _finish(times, columns, status, message):
-    return np.asarray(times), np.column_stack(columns), status, message, {}
+    x = columns[0] if len(columns) == 1 and np.ndim(columns[0]) == 2 else np.column_stack(columns)
+    return np.asarray(times), x, status, message, {}
