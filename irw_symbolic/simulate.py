@@ -200,7 +200,7 @@ def simulate(
     parameters: Mapping[str, float],
     x0: Sequence[float] | Mapping[str, float] | None = None,
     t_end: float = 10.0,
-    backend: str = "scipy",
+    backend: str = "casadi",
     *,
     y0: float = DEFAULT_Y0,
     flange_clearance: float = FLANGE_CLEARANCE,
@@ -224,7 +224,8 @@ def simulate(
     t_end : float
         End time, s.
     backend : {'scipy', 'casadi'}
-        SciPy Radau with the generated analytic Jacobian, or CasADi CVODES.
+        CasADi CVODES (the default, fastest) or SciPy Radau with the generated analytic
+        Jacobian.
     flange_clearance : float
         |y| at which flange contact begins, m.
     flange_lead : float
