@@ -62,3 +62,22 @@ def divergence_stiffness(p):
     m_C = p['m_C']
     m_W = p['m_W']
     return lambda_*b*(F_Lz + F_Rz + g*m_C + 2*g*m_W)
+
+
+def slow_root_estimate(p):
+    """G2-IRW: the slow root −a_0/a_1 of det(sI − A) at centred running, 1/s; Eq. (44) refined by the yaw suspension and the wheels' spin inertia (η as K_ψ → ∞, J_Wy → 0)."""
+    C_psi = p['C_psi']
+    F_Lz = p['F_Lz']
+    F_Rz = p['F_Rz']
+    J_Wy = p['J_Wy']
+    K_psi = p['K_psi']
+    b = p['b']
+    g = p['g']
+    k_11 = p['k_11']
+    k_22 = p['k_22']
+    lambda_ = p['lambda']
+    m_C = p['m_C']
+    m_W = p['m_W']
+    r_0 = p['r_0']
+    v = p['v']
+    return lambda_*k_11*v*r_0**3*(F_Lz + F_Rz + g*m_C + 2*g*m_W)*(-K_psi + lambda_*F_Lz*b + lambda_*F_Rz*b + lambda_*b*g*m_C + 2*lambda_*b*g*m_W)/(2*K_psi*b*k_11*k_22*r_0**3 + lambda_*C_psi*F_Lz*k_11*v*r_0**3 + lambda_*C_psi*F_Rz*k_11*v*r_0**3 + 2*lambda_*F_Lz*K_psi*J_Wy*r_0*v**2 - 2*lambda_*F_Lz*k_11*k_22*b**2*r_0**3 - 2*J_Wy*b*r_0*lambda_**2*F_Lz**2*v**2 + 2*lambda_*F_Rz*K_psi*J_Wy*r_0*v**2 - 2*lambda_*F_Rz*k_11*k_22*b**2*r_0**3 - 2*J_Wy*b*r_0*lambda_**2*F_Rz**2*v**2 + 4*lambda_*J_Wy*k_11*k_22*b**2*v**2 + 4*lambda_*J_Wy*k_11*k_22*r_0**2*v**2 + lambda_*C_psi*g*k_11*m_C*v*r_0**3 + 2*lambda_*C_psi*g*k_11*m_W*v*r_0**3 - 4*F_Lz*F_Rz*J_Wy*b*r_0*lambda_**2*v**2 + 2*lambda_*K_psi*J_Wy*g*m_C*r_0*v**2 + 4*lambda_*K_psi*J_Wy*g*m_W*r_0*v**2 - 2*J_Wy*b*r_0*lambda_**2*g**2*m_C**2*v**2 - 8*J_Wy*b*r_0*lambda_**2*g**2*m_W**2*v**2 - 2*lambda_*g*k_11*k_22*m_C*b**2*r_0**3 - 4*lambda_*g*k_11*k_22*m_W*b**2*r_0**3 - 4*F_Lz*J_Wy*b*g*m_C*r_0*lambda_**2*v**2 - 8*F_Lz*J_Wy*b*g*m_W*r_0*lambda_**2*v**2 - 4*F_Rz*J_Wy*b*g*m_C*r_0*lambda_**2*v**2 - 8*F_Rz*J_Wy*b*g*m_W*r_0*lambda_**2*v**2 - 8*J_Wy*b*m_C*m_W*r_0*lambda_**2*g**2*v**2)

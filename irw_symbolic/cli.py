@@ -134,7 +134,7 @@ def _cmd_steady_state(args) -> int:
     import math
 
     from .loader import load_analysis
-    from .parameters import BASES, resolve
+    from .parameters import BASES, PARAMETER_NAMES, resolve
 
     if args.v is not None and args.wheel_speed_rpm is not None:
         raise UsageError("give either --v or --wheel-speed-rpm, not both")
@@ -150,13 +150,16 @@ def _cmd_steady_state(args) -> int:
         overrides["v"] = rpm * 2 * math.pi / 60 * r_0  # v = ω r_0, r/min converted once here
     slope_needs = ("lambda", "r_0", "v")
     eta_needs = (*slope_needs, "m_C", "m_W", "g", "F_Lz", "F_Rz", "b", "k_22")
+    overrides.update({"K_psi": args.k_psi, "C_psi": args.c_psi})
     p = resolve(base, file=file, overrides=overrides, required=slope_needs)
     analysis = load_analysis()
     has_eta = all(k in p for k in eta_needs)
+    has_all = all(k in p for k in PARAMETER_NAMES)
     report = {
         "v": p["v"],
         "slope": float(analysis.steady_state_slope(p)),
         "eta": float(analysis.decay_coefficient(p)) if has_eta else None,
+        "slow_root": float(analysis.slow_root_estimate(p)) if has_all else None,
         "omega_centred": p["v"] / p["r_0"],
     }
     if args.delta_omega_rpm is not None:
@@ -174,6 +177,11 @@ def _cmd_steady_state(args) -> int:
         if eta is not None
         else "  Eq. (44) η: needs k_22 (not in this set)"
     )
+    if report["slow_root"] is not None:
+        print(
+            f"  slow root −a0/a1 with K_psi = {p['K_psi']:g}, C_psi = {p['C_psi']:g}: "
+            f"{report['slow_root']:.6g} 1/s (Eq. 44 refined; positive: divergence)"
+        )
     print(f"  centred running: ω_L = ω_R = v/r_0 = {report['omega_centred']:.6g} rad/s")
     if "y" in report:
         print(f"  Δω = {report['delta_omega']:.6g} rad/s implies y = {report['y'] * 1e3:.6g} mm")
@@ -364,6 +372,8 @@ def build_parser() -> argparse.ArgumentParser:
     steady.add_argument(
         "--delta-omega-rpm", type=float, help="a measured Δω, r/min: report the offset y"
     )
+    steady.add_argument("--k-psi", type=float, help="yaw stiffness, N·m/rad (for the slow root)")
+    steady.add_argument("--c-psi", type=float, help="yaw damping, N·m·s/rad (for the slow root)")
     steady.add_argument("--json", action="store_true", help="print one JSON object")
     steady.set_defaults(func=_cmd_steady_state)
 

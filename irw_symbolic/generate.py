@@ -283,6 +283,13 @@ def analysis_functions():
             "λb((m_C + 2m_W)g + F_Lz + F_Rz).",
             linearisation.divergence_stiffness("g2_irw"),
         ),
+        (
+            "slow_root_estimate",
+            (),
+            "G2-IRW: the slow root −a_0/a_1 of det(sI − A) at centred running, 1/s; Eq. (44) "
+            "refined by the yaw suspension and the wheels' spin inertia (η as K_ψ → ∞, J_Wy → 0).",
+            linearisation.slow_root_estimate("g2_irw"),
+        ),
     ]
 
 

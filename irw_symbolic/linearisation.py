@@ -40,18 +40,53 @@ def state_matrix(name: str) -> sp.Matrix:
     return jac.xreplace(centred_running(model)).applyfunc(sp.cancel)
 
 
+def _placeholders(M: sp.Matrix) -> tuple[sp.Matrix, dict]:
+    """M with each non-zero entry replaced by a symbol, and the map back to the entries."""
+    placeholders, entries = sp.zeros(*M.shape), {}
+    for (i, j), value in sorted(M.todok().items()):
+        a = sp.Symbol(f"a_{i}_{j}")
+        placeholders[i, j] = a
+        entries[a] = value
+    return placeholders, entries
+
+
 def sparse_determinant(M: sp.Matrix) -> sp.Expr:
     """det M by Laplace expansion on placeholder symbols, then the entries put back.
 
     The state matrices are sparse; expanding their structure first keeps the determinant a
     small polynomial in the entries instead of a large rational expression.
     """
-    placeholders, entries = sp.zeros(*M.shape), {}
-    for (i, j), value in sorted(M.todok().items()):
-        a = sp.Symbol(f"a_{i}_{j}")
-        placeholders[i, j] = a
-        entries[a] = value
+    placeholders, entries = _placeholders(M)
     return sp.factor(sp.cancel(placeholders.det(method="laplace").xreplace(entries)))
+
+
+EIGENVALUE = sp.Symbol("s")
+"""The variable of the characteristic polynomial det(sI − A)."""
+
+
+@cache
+def characteristic_coefficients(name: str, orders: tuple[int, ...] = (0, 1)) -> dict[int, sp.Expr]:
+    """Coefficients of s^k in det(sI − A), for k in ``orders`` (each over a common denominator)."""
+    A = state_matrix(name)
+    placeholders, entries = _placeholders(A)
+    polynomial = sp.Poly(
+        sp.expand((EIGENVALUE * sp.eye(A.rows) - placeholders).det(method="laplace")), EIGENVALUE
+    )
+    return {
+        k: sp.cancel(polynomial.coeff_monomial(EIGENVALUE**k).xreplace(entries)) for k in orders
+    }
+
+
+@cache
+def slow_root_estimate(name: str = "g2_irw") -> sp.Expr:
+    """The slow root of the steady convergent process, −a_0/a_1, in closed form.
+
+    Where one root is much slower than all others, it is the root of the last two terms of the
+    characteristic polynomial, a_1 s + a_0. For the G2-IRW this refines Eq. (44): its limit for
+    a rigid yaw suspension (K_ψ → ∞) and wheels without spin inertia (J_Wy → 0) is η.
+    """
+    c = characteristic_coefficients(name)
+    return sp.factor(sp.cancel(-c[0] / c[1]))
 
 
 @cache

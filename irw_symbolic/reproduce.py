@@ -26,8 +26,8 @@ import numpy as np
 from . import plotting
 from .classify import Classification, classify, steady_state_slope
 from .files import staged_folder
-from .loader import load_model
-from .parameters import resolve, total_vertical_load
+from .loader import load_analysis, load_model
+from .parameters import resolve
 from .scenarios import SCENARIOS, RunSpec, Scenario
 from .simulate import FLANGE_CLEARANCE, Trajectory, simulate
 
@@ -49,10 +49,9 @@ class Outcome:
         return self.classification.motion == self.spec.expected
 
 
-def eta(parameters) -> float:
-    """Eq. (44), as a rate: λ v ((m_C + 2m_W) g + F_Lz + F_Rz) / (2 b k_22), s⁻¹."""
-    p = parameters
-    return p["lambda"] * p["v"] * total_vertical_load(p) / (2 * p["b"] * p["k_22"])
+def decay_rate_eq44(parameters) -> float:
+    """−η of Eq. (44), the convergence rate the paper predicts, s⁻¹ (from the derivation)."""
+    return -float(load_analysis().decay_coefficient(parameters))
 
 
 def decay_rate(run: Trajectory, t_from: float) -> float:
@@ -153,8 +152,9 @@ def _measure(sc: Scenario, outcomes: list[Outcome]) -> dict:
         g2 = next(o for o in outcomes if o.spec.model == "g2_irw")
         params = resolve("table1", condition=g2.spec.condition)
         extras["decay_rate"] = decay_rate(g2.run, 50.0)
-        extras["eta_eq44"] = eta(params)
+        extras["eta_eq44"] = decay_rate_eq44(params)
         extras["slowest_root"] = -slowest_root("g2_irw", params)
+        extras["slow_root_estimate"] = -float(load_analysis().slow_root_estimate(params))
     if sc.kind == "phase3d" and len(sc.runs) > 2:
         for model in ("g2_irw", "classical_irw"):
             chosen = [o.run for o in outcomes if o.spec.model == model]
@@ -187,7 +187,6 @@ LOCUS_SUSPENSIONS = ("S1-C1", "S6-C1", "S6-C6", "S4-C7")
 def stability_section(folder: Path, progress) -> tuple[list[str], dict]:
     """The stability map over Tables 2-4, root loci, and hunting onset speeds (Section 6.1)."""
     from . import stability
-    from .loader import load_analysis
     from .parameters import SPEEDS, YAW_DAMPINGS, YAW_STIFFNESSES, condition_values
 
     base = resolve("table1", condition="V1")
@@ -306,9 +305,11 @@ def summary_markdown(
                 "Late-time decay rate of y (fit over 50–100 s): "
                 f"**{extras['decay_rate']:.5f} s⁻¹**; "
                 f"η of Eq. (44): {extras['eta_eq44']:.5f} s⁻¹ ({rel:+.1%}); slowest root of the "
-                f"linearised G2-IRW: {extras['slowest_root']:.5f} s⁻¹. Eq. (44) neglects the small "
-                "yaw angle that the gyroscopic moment and the wheels' angular acceleration keep up "
-                "during the convergence (Eqs. 38–40 set it to zero).",
+                f"linearised G2-IRW: {extras['slowest_root']:.5f} s⁻¹; its closed form −a_0/a_1 "
+                f"(`linearisation.slow_root_estimate`): {extras['slow_root_estimate']:.5f} s⁻¹. "
+                "Eq. (44) neglects the small yaw angle that the wheels' angular acceleration "
+                "and the gyroscopic moment keep up during the convergence (Eqs. 38–40 set it "
+                "to zero); it is the limit of −a_0/a_1 for K_ψ → ∞ and J_Wy → 0.",
                 "",
             ]
         if "eq47_slope" in extras:

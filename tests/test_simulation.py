@@ -6,7 +6,7 @@ import pytest
 from irw_symbolic.classify import classify, steady_state_slope
 from irw_symbolic.loader import load_model
 from irw_symbolic.parameters import ParameterError, resolve
-from irw_symbolic.reproduce import decay_rate, eta, fitted_slope, slowest_root
+from irw_symbolic.reproduce import decay_rate, decay_rate_eq44, fitted_slope, slowest_root
 from irw_symbolic.scenarios import scenario
 from irw_symbolic.simulate import simulate
 
@@ -67,8 +67,23 @@ def test_late_time_decay_rate_at_v10_s10_c10_against_eq44():
     # angle kept up by the gyroscopic moment and the wheels' acceleration (Eqs. 38-40) and is
     # 4.6 % faster here (the issue hoped for 2 %: see the closing note of issue 4).
     assert rate == pytest.approx(-slowest_root("g2_irw", params), rel=2e-3)
-    assert rate == pytest.approx(eta(params), rel=0.05)
-    assert eta(params) == pytest.approx(0.1 * 45 * (350 * 9.81 + 1e5) / (2 * 0.72 * 6e6))
+    assert rate == pytest.approx(decay_rate_eq44(params), rel=0.05)
+    assert decay_rate_eq44(params) == pytest.approx(
+        0.1 * 45 * (350 * 9.81 + 1e5) / (2 * 0.72 * 6e6)
+    )
+
+
+@pytest.mark.slow
+def test_the_suspension_sets_the_late_decay_rate_at_high_speed():
+    # Section 3 holds that the steady convergence does not depend on the yaw suspension; at
+    # 45 m/s it does: S6-C6 converges at the slow root, about half of eta (Eq. 44)
+    from irw_symbolic.loader import load_analysis
+
+    params = resolve(condition="V10-S6-C6")
+    run = simulate("g2_irw", params, t_end=100.0, backend="casadi")
+    rate = decay_rate(run, 50.0)
+    assert rate == pytest.approx(-load_analysis().slow_root_estimate(params), rel=5e-3)
+    assert rate < 0.55 * decay_rate_eq44(params)
 
 
 @pytest.mark.parametrize("model", ["g2_irw", "classical_irw", "g2_irw_no_gyroscopic"])

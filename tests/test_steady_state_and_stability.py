@@ -175,3 +175,19 @@ def test_steady_state_command_against_the_papers_numbers():
     assert bad.returncode == 2 and "either --v or --wheel-speed-rpm" in bad.stderr
     bad = _irw("steady-state", "--wheel-speed-rpm", "-3")
     assert bad.returncode == 2 and "must be positive" in bad.stderr
+
+
+def test_slow_root_closed_form_refines_eq44():
+    estimate = linearisation.slow_root_estimate("g2_irw")
+    rigid = sp.limit(estimate, s.K_psi, sp.oo)
+    assert sp.simplify(rigid.subs(s.J_Wy, 0) - decay_coefficient()) == 0  # Eq. (44) is the limit
+    analysis = load_analysis()
+    for condition in ("V1-S10-C10", "V5-S6-C6", "V10-S6-C6", "V10-S10-C10", "V3-S4-C7"):
+        p = resolve(condition=condition)
+        exact = stability.modes("g2_irw", p).slow
+        assert analysis.slow_root_estimate(p) == pytest.approx(exact, rel=2e-3)
+    # at 45 m/s with the suspension of Fig. 15 the offset decays at half the rate of Eq. (44)
+    p = resolve(condition="V10-S6-C6")
+    assert analysis.slow_root_estimate(p) / analysis.decay_coefficient(p) == pytest.approx(
+        0.47, abs=0.01
+    )
