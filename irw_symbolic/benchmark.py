@@ -4,9 +4,9 @@ Not part of the test suite: these machines are shared and noisy, so figures are 
 repeated runs, all measured in one run and reported rather than asserted. Writes a JSON file
 (default ``out/bench.json``) and prints a table. Measured, in this order:
 
-* the full 1000-condition sweep of Tables 2-4 (10 s each, flange-contact stop) with the default
-  executor, its wall time and the per-condition median; and on a 100-condition subset, the
-  executors: sequential, a thread pool and a process pool;
+* the full 1000-condition sweep of Tables 2-4 (10 s each, flange-contact stop) on each
+  executor — the default process pool, a thread pool, one process — its wall time and the
+  per-condition median;
 * what a user would otherwise write, on a fixed sample of conditions with the same tolerances
   and initial state: PyDy's ``generate_ode_function`` (lambdify backend) with SciPy
   ``solve_ivp`` (LSODA, terminal flange event), and plain ``sympy.lambdify`` with ``solve_ivp``
@@ -100,35 +100,32 @@ def time_rhs(batch: int = 1000) -> dict[str, float]:
 
 
 def time_sweeps() -> dict:
-    """The full sweep with the default executor, and the executors on a 100-condition subset."""
+    """The full 1000-condition sweep on each executor: the default process pool, two threads, one
+    process. The default's rows give the per-condition figures."""
     from concurrent.futures import ThreadPoolExecutor
 
     from .sweep import sweep, table_conditions
 
     conditions = table_conditions()
-    started = time.perf_counter()
-    rows = sweep(conditions, progress=False)
-    wall = time.perf_counter() - started
+    executors, rows = {}, None
+    for label, kwargs in (
+        ("processes_2", {"workers": 2}),
+        ("threads_2", {"executor": ThreadPoolExecutor(2)}),
+        ("sequential", {"workers": 1}),
+    ):
+        started = time.perf_counter()
+        result = sweep(conditions, progress=False, **kwargs)
+        executors[label] = time.perf_counter() - started
+        rows = rows or result
     statuses: dict[str, int] = {}
     for r in rows:
         statuses[r["status"]] = statuses.get(r["status"], 0) + 1
-    subset = conditions[::10]
-    executors = {}
-    for label, kwargs in (
-        ("sequential", {"workers": 1}),
-        ("threads_2", {"executor": ThreadPoolExecutor(2)}),
-        ("processes_2", {"workers": 2}),
-    ):
-        started = time.perf_counter()
-        sweep(subset, progress=False, **kwargs)
-        executors[label] = time.perf_counter() - started
     return {
         "conditions": len(rows),
-        "wall_s": wall,
-        "per_condition_median_s": statuses and statistics.median(r["seconds"] for r in rows),
+        "wall_s": executors["processes_2"],
+        "per_condition_median_s": statistics.median(r["seconds"] for r in rows),
         "statuses": statuses,
-        "executors_100_conditions_s": executors,
-        "motions": {r["condition"]: r["motion"] for r in rows},
+        "executors_1000_conditions_s": executors,
     }
 
 
@@ -247,7 +244,7 @@ def run(out: Path) -> dict:
         "date": datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"),
         "machine": f"{platform.machine()}, {os.cpu_count()} cores, "
         f"Python {platform.python_version()}",
-        "sweep": {k: v for k, v in sweeps.items() if k != "motions"},
+        "sweep": sweeps,
         "baselines": baselines,
         "make_generate_s": time_generate(),
         "rhs_call_s": time_rhs(),
@@ -280,8 +277,8 @@ def format_report(report: dict) -> str:
     lines.append(
         f"{'  per-condition median (one run)':<44} {sw['per_condition_median_s'] * 1e3:9.2f} ms"
     )
-    for label, seconds in sw["executors_100_conditions_s"].items():
-        lines.append(f"  100 conditions, {label:<26} {seconds:9.2f} s")
+    for label, seconds in sw["executors_1000_conditions_s"].items():
+        lines.append(f"  1000 conditions, {label:<25} {seconds:9.2f} s")
     n = len(base["sample"])
     lines.append("")
     lines.append(f"baselines on {n} sampled conditions (per-condition median, motion agreement)")
