@@ -78,7 +78,7 @@ def _koenig_parts(mass, Jx, Jy, Jz, centre_velocity, roll: bool) -> dict[str, sp
 
 
 def koenig_kinetic_energy(mass, Jx, Jy, Jz, centre_velocity, roll: bool = True) -> sp.Expr:
-    """Koenig's theorem in full, ½ m v_G·v_G + ½ ω·J·ω, with J diagonal in the body frame.
+    """Koenig's theorem in full (Eqs. 17, 20–21): ½ m v_G·v_G + ½ ω·J·ω, J diagonal in the body.
 
     Not truncated; the tests hold the sum of the parts of :func:`_koenig_parts` against it.
     """
@@ -143,7 +143,7 @@ def kinetic_energy(roll: bool = True) -> sp.Expr:
 
 
 def centre_height(side: str | None) -> sp.Expr:
-    """Height above the rail plane of a wheel centre (``'L'``/``'R'``) or of the carrier (``None``).
+    """Eq. (25) heights above the rails: a wheel centre (``'L'``/``'R'``) or the carrier (``None``).
 
     The carrier's centre stands at r_0 (:func:`irw_symbolic.kinematics.carrier_centre`); a wheel
     centre at ±b along the rolled axle B.y rises by −(±b B.y)·N.z (z is down).

@@ -91,7 +91,10 @@ def lateral_creepage(side: str, creep_speed: str = "wheel") -> sp.Expr:
 
 
 def longitudinal_creep_force(side: str, creep_speed: str = "wheel") -> sp.Expr:
-    """Linear longitudinal creep force on a wheel along its heading, F_x = −k_11 ν_x."""
+    """Linear longitudinal creep force on a wheel along its heading, F_x = −k_11 ν_x.
+
+    The force behind the k_11 terms of Eqs. (29)–(31): −k_11 times the paper's creepage ξ.
+    """
     return -k_11 * longitudinal_creepage(side, creep_speed)
 
 

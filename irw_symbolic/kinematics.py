@@ -163,7 +163,7 @@ def wheel_centre_ground_velocity(side: str):
 
 
 def wheel_material_velocity_at_contact(side: str):
-    """Ground velocity of the wheel's material point at the contact (the slip velocity).
+    """Ground velocity of the wheel's material point at the contact: the slip of Eqs. (29)–(31).
 
     The wheel centre's ground velocity plus the spin −θ̇ A.y about the centre acting on the
     contact radius: −θ̇ A.y × r A.z = −θ̇ r A.x. (The carrier's yaw rate about A.z adds nothing

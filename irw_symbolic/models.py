@@ -138,7 +138,7 @@ class DerivedModel:
 
 
 def generalized_forces(effects: Effects) -> dict[sp.Expr, sp.Expr]:
-    """Q for each coordinate: the sum of the generalized forces of the effects switched on."""
+    """Q_i of Eq. (27) for each coordinate: the generalized forces of the effects switched on."""
     parts = [forces.creep_generalized_forces(effects.creep_speed)]
     if effects.gravitational_restoring:
         parts.append(forces.gravitational_generalized_forces())
@@ -208,7 +208,7 @@ KINEMATIC_RATES = {s.y: s.y_dot, s.psi: s.psi_dot}
 
 
 def first_order_form(equations, state_symbols, accelerations):
-    """ẋ = f(x, p): the accelerations solved from the implicit equations.
+    """ẋ = f(x, p): the accelerations solved from the implicit equations (Eqs. 28–31 or 48).
 
     The equations are linear in the accelerations; with a diagonal mass matrix (all the models
     here) each acceleration is its equation's remainder over its own coefficient. The rates are
@@ -226,7 +226,7 @@ def first_order_form(equations, state_symbols, accelerations):
 
 @cache
 def derive(name: str) -> DerivedModel:
-    """Derive the model ``name`` (see :data:`MODELS`): equations and first-order form."""
+    """Derive the model ``name`` (see :data:`MODELS`): Eqs. (28)–(31) or (48) and ẋ = f(x, p)."""
     spec = model_spec(name)
     eqs = lagrange_equations(spec.effects)
     if spec.classical_form:
