@@ -18,6 +18,7 @@ EQUATIONS_SHA256 = 'b4f0570e3a21b869e98e4b6667b3a9a1bb78dbbb64d98755daa54757348e
 CONTACT_QUANTITIES = ('rho_L', 'rho_R', 'alpha', 'tan_delta_L', 'tan_delta_R', 'kalker_11_L', 'kalker_22_L', 'kalker_11_R', 'kalker_22_R')
 CONTACT_TERMS = (('rho_L', 0), ('rho_R', 0), ('alpha', 1), ('tan_delta_L', 0), ('tan_delta_R', 0))
 LATERAL_STATE = 0
+CONTACT_OVER_RAILS = (False, False, False, False, False)
 CONTACT_GEOMETRY = {'wheel': 'S1002', 'rail': 'UIC60', 'inclination': 40, 'gauge': 1.435, 'flange_back': 1.36, 'r0': 0.4, 'conicity': 0.1, 'y_max': 0.022, 'step': 0.00025}
 CLIMB_LIMIT = 0.02
 _BREAKS = (-0.022, -0.02175, -0.0215, -0.02125, -0.021, -0.02075, -0.0205, -0.02025, -0.02, -0.01975, -0.0195, -0.01925, -0.019, -0.01875, -0.0185, -0.01825, -0.018, -0.01775, -0.0175, -0.01725, -0.017, -0.01675, -0.0165, -0.01625, -0.016, -0.01575, -0.0155, -0.01525, -0.015, -0.01475, -0.0145, -0.01425, -0.014, -0.01375, -0.0135, -0.01325, -0.013, -0.01275, -0.0125, -0.01225, -0.012, -0.01175, -0.0115, -0.01125, -0.011, -0.01075, -0.0105, -0.01025, -0.01, -0.00975, -0.0095, -0.00925, -0.009, -0.00875, -0.0085, -0.00825, -0.008, -0.00775, -0.0075, -0.00725, -0.007, -0.00675, -0.0065, -0.00625, -0.006, -0.00575, -0.0055, -0.00525, -0.005, -0.00475, -0.0045, -0.00425, -0.004, -0.00375, -0.0035, -0.00325, -0.003, -0.00275, -0.0025, -0.00225, -0.002, -0.00175, -0.0015, -0.00125, -0.001, -0.00075, -0.0005, -0.00025, 0.0, 0.00025, 0.0005, 0.00075, 0.001, 0.00125, 0.0015, 0.00175, 0.002, 0.00225, 0.0025, 0.00275, 0.003, 0.00325, 0.0035, 0.00375, 0.004, 0.00425, 0.0045, 0.00475, 0.005, 0.00525, 0.0055, 0.00575, 0.006, 0.00625, 0.0065, 0.00675, 0.007, 0.00725, 0.0075, 0.00775, 0.008, 0.00825, 0.0085, 0.00875, 0.009, 0.00925, 0.0095, 0.00975, 0.01, 0.01025, 0.0105, 0.01075, 0.011, 0.01125, 0.0115, 0.01175, 0.012, 0.01225, 0.0125, 0.01275, 0.013, 0.01325, 0.0135, 0.01375, 0.014, 0.01425, 0.0145, 0.01475, 0.015, 0.01525, 0.0155, 0.01575, 0.016, 0.01625, 0.0165, 0.01675, 0.017, 0.01725, 0.0175, 0.01775, 0.018, 0.01825, 0.0185, 0.01875, 0.019, 0.01925, 0.0195, 0.01975, 0.02, 0.02025, 0.0205, 0.02075, 0.021, 0.02125, 0.0215, 0.02175, 0.022)
@@ -122,6 +123,12 @@ def contact_function(contact=None):
     )
 
 
+def _contact_geometry(contact_terms, x, u):
+    """The Function of the contact terms at y and, where CONTACT_OVER_RAILS says, at y - y_a."""
+    at_y = contact_terms(x[LATERAL_STATE])
+    return at_y
+
+
 def build(contact=None):
     """Functions ``g2_irw_profile``: (x, u, p) -> xdot and ``g2_irw_profile_outputs``: (x, u, p) -> y,
     on the contact data ``contact`` (by default the pair the module was generated with).
@@ -134,7 +141,7 @@ def build(contact=None):
     y, y_dot, psi, psi_dot, omega_L, omega_R, = ca.vertsplit(x)
     T_L, T_R, M_psi, = ca.vertsplit(u)
     m_C, m_W, J_Cx, J_Cz, J_Wx, J_Wy, J_Wz, b, v, r_0, k_11, k_22, g, F_Lz, F_Rz, K_psi, C_psi, = ca.vertsplit(p)
-    geo = contact_function(contact)(x[LATERAL_STATE])
+    geo = _contact_geometry(contact_function(contact), x, u)
     rho_L, rho_R, alpha_d1, tan_delta_L, tan_delta_R, = ca.vertsplit(geo)
     c0 = 2*m_W
     c1 = alpha_d1**2

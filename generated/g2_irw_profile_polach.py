@@ -18,6 +18,7 @@ EQUATIONS_SHA256 = 'a479780e92dc6a5bfaddb71eef3d0f40522695bfdbbd600e2502aed4d20a
 CONTACT_QUANTITIES = ('rho_L', 'rho_R', 'alpha', 'tan_delta_L', 'tan_delta_R', 'kalker_11_L', 'kalker_22_L', 'kalker_11_R', 'kalker_22_R')
 CONTACT_TERMS = (('rho_L', 0), ('rho_L', 1), ('rho_R', 0), ('rho_R', 1), ('alpha', 1), ('alpha', 2), ('tan_delta_L', 0), ('tan_delta_L', 1), ('tan_delta_R', 0), ('tan_delta_R', 1), ('kalker_11_L', 0), ('kalker_11_L', 1), ('kalker_22_L', 0), ('kalker_22_L', 1), ('kalker_11_R', 0), ('kalker_11_R', 1), ('kalker_22_R', 0), ('kalker_22_R', 1))
 LATERAL_STATE = 0
+CONTACT_OVER_RAILS = (False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False)
 CONTACT_GEOMETRY = {'wheel': 'S1002', 'rail': 'UIC60', 'inclination': 40, 'gauge': 1.435, 'flange_back': 1.36, 'r0': 0.4, 'conicity': 0.1, 'y_max': 0.022, 'step': 0.00025}
 CLIMB_LIMIT = 0.02
 _BREAKS = (-0.022, -0.02175, -0.0215, -0.02125, -0.021, -0.02075, -0.0205, -0.02025, -0.02, -0.01975, -0.0195, -0.01925, -0.019, -0.01875, -0.0185, -0.01825, -0.018, -0.01775, -0.0175, -0.01725, -0.017, -0.01675, -0.0165, -0.01625, -0.016, -0.01575, -0.0155, -0.01525, -0.015, -0.01475, -0.0145, -0.01425, -0.014, -0.01375, -0.0135, -0.01325, -0.013, -0.01275, -0.0125, -0.01225, -0.012, -0.01175, -0.0115, -0.01125, -0.011, -0.01075, -0.0105, -0.01025, -0.01, -0.00975, -0.0095, -0.00925, -0.009, -0.00875, -0.0085, -0.00825, -0.008, -0.00775, -0.0075, -0.00725, -0.007, -0.00675, -0.0065, -0.00625, -0.006, -0.00575, -0.0055, -0.00525, -0.005, -0.00475, -0.0045, -0.00425, -0.004, -0.00375, -0.0035, -0.00325, -0.003, -0.00275, -0.0025, -0.00225, -0.002, -0.00175, -0.0015, -0.00125, -0.001, -0.00075, -0.0005, -0.00025, 0.0, 0.00025, 0.0005, 0.00075, 0.001, 0.00125, 0.0015, 0.00175, 0.002, 0.00225, 0.0025, 0.00275, 0.003, 0.00325, 0.0035, 0.00375, 0.004, 0.00425, 0.0045, 0.00475, 0.005, 0.00525, 0.0055, 0.00575, 0.006, 0.00625, 0.0065, 0.00675, 0.007, 0.00725, 0.0075, 0.00775, 0.008, 0.00825, 0.0085, 0.00875, 0.009, 0.00925, 0.0095, 0.00975, 0.01, 0.01025, 0.0105, 0.01075, 0.011, 0.01125, 0.0115, 0.01175, 0.012, 0.01225, 0.0125, 0.01275, 0.013, 0.01325, 0.0135, 0.01375, 0.014, 0.01425, 0.0145, 0.01475, 0.015, 0.01525, 0.0155, 0.01575, 0.016, 0.01625, 0.0165, 0.01675, 0.017, 0.01725, 0.0175, 0.01775, 0.018, 0.01825, 0.0185, 0.01875, 0.019, 0.01925, 0.0195, 0.01975, 0.02, 0.02025, 0.0205, 0.02075, 0.021, 0.02125, 0.0215, 0.02175, 0.022)
@@ -116,8 +117,12 @@ class Contact:
         return out
 
 
-def _contact_terms(y, contact, scalar):
-    return (DEFAULT_CONTACT if contact is None else contact).terms(y, scalar)
+
+def _contact_terms(x, u, contact, scalar):
+    """The values of CONTACT_TERMS, each read where CONTACT_OVER_RAILS says."""
+    c = DEFAULT_CONTACT if contact is None else contact
+    at_y = c.terms(x[LATERAL_STATE], scalar)
+    return at_y
 
 
 DEFAULT_CONTACT = Contact(_BREAKS, _COEFFICIENTS)
@@ -141,9 +146,9 @@ def _arguments(x, u, p, contact=None):
             f"({len(PARAMETERS)}, N), got {xa.shape}, {ua.shape} and {pa.shape}"
         )
     if xa.ndim == 1 and ua.ndim == 1 and pa.ndim == 1:
-        return xa.tolist() + ua.tolist() + pa.tolist() + _contact_terms(xa[LATERAL_STATE], contact, True), ()
+        return xa.tolist() + ua.tolist() + pa.tolist() + _contact_terms(xa, ua, contact, True), ()
     shape = np.broadcast_shapes(xa.shape[1:], ua.shape[1:], pa.shape[1:])
-    return list(xa) + list(ua) + list(pa) + _contact_terms(xa[LATERAL_STATE], contact, False), shape
+    return list(xa) + list(ua) + list(pa) + _contact_terms(xa, ua, contact, False), shape
 
 
 def _evaluate(kernel, args, shape):

@@ -43,7 +43,10 @@ def _random_points(name, count=6, seed=RNG_SEED):
             "theta_dot": rng.uniform(-1, 1),
         }
         u = {"T_L": rng.uniform(-500, 500), "T_R": rng.uniform(-500, 500),
-             "T": rng.uniform(-1000, 1000), "M_psi": rng.uniform(-300, 300)}  # fmt: skip
+             "T": rng.uniform(-1000, 1000), "M_psi": rng.uniform(-300, 300),
+             # the track models' track: a curve down to 150 m, cant, alignment
+             "kappa": rng.uniform(-1 / 150, 1 / 150), "kappa_dot": rng.uniform(-0.01, 0.01),
+             "phi_c": rng.uniform(-0.1, 0.1), "y_a": rng.uniform(-0.006, 0.006)}  # fmt: skip
         points.append(
             (
                 np.array([x[s] for s in m.state_names]),

@@ -14,13 +14,20 @@ CONTRACT_STATES = {
     "solid_wheelset_profile": ("y", "y_dot", "psi", "psi_dot", "omega"),
     "solid_wheelset_polach": ("y", "y_dot", "psi", "psi_dot", "omega"),
     "solid_wheelset_profile_polach": ("y", "y_dot", "psi", "psi_dot", "omega"),
+    "solid_wheelset_track": ("y", "y_dot", "psi", "psi_dot", "omega"),
+    "solid_wheelset_profile_track": ("y", "y_dot", "psi", "psi_dot", "omega"),
 }
+TRACK = ("kappa", "kappa_dot", "phi_c", "y_a")  # the track models' inputs after the actuators
 CONTRACT_INPUTS = {
     "classical_irw": (),
     "solid_wheelset": ("T", "M_psi"),
     "solid_wheelset_profile": ("T", "M_psi"),
     "solid_wheelset_polach": ("T", "M_psi"),
     "solid_wheelset_profile_polach": ("T", "M_psi"),
+    "g2_irw_track": ("T_L", "T_R", "M_psi", *TRACK),
+    "g2_irw_profile_track": ("T_L", "T_R", "M_psi", *TRACK),
+    "solid_wheelset_track": ("T", "M_psi", *TRACK),
+    "solid_wheelset_profile_track": ("T", "M_psi", *TRACK),
 }
 
 

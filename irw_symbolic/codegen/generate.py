@@ -217,8 +217,8 @@ def _python_helpers(contact: bool, piecewise: bool = False) -> str:
             C=", contact=None",
             A=", contact",
             D=_CONTACT_NOTE,
-            T1=" + _contact_terms(xa[LATERAL_STATE], contact, True)",
-            T2=" + _contact_terms(xa[LATERAL_STATE], contact, False)",
+            T1=" + _contact_terms(xa, ua, contact, True)",
+            T2=" + _contact_terms(xa, ua, contact, False)",
         )
     fields["QUIET"] = _QUIET if piecewise else ""
     text = _PYTHON_HELPERS_TEMPLATE
@@ -265,9 +265,6 @@ class Contact:
             out.append(float(value) if scalar else value)
         return out
 
-
-def _contact_terms(y, contact, scalar):
-    return (DEFAULT_CONTACT if contact is None else contact).terms(y, scalar)
 '''
 
 
@@ -279,6 +276,7 @@ def _contact_data_source(model: StateSpaceModel, terms) -> str:
         f"\nCONTACT_QUANTITIES = {tuple(contact_functions.QUANTITIES)!r}\n",
         f"CONTACT_TERMS = {tuple((f.quantity, f.order) for f in terms)!r}\n",
         f"LATERAL_STATE = {lateral}\n",
+        f"CONTACT_OVER_RAILS = {_contact_reading(model, terms)[0]!r}\n",
         f"CONTACT_GEOMETRY = {data.geometry!r}\n",
         f"CLIMB_LIMIT = {data.climb_limit!r}\n",
         f"_BREAKS = {data.breaks!r}\n",
@@ -289,6 +287,49 @@ def _contact_data_source(model: StateSpaceModel, terms) -> str:
         lines.append(f"    {q!r}: (\n{rows},\n    ),\n")
     lines.append("}\n")
     return "".join(lines)
+
+
+def _contact_reading(model: StateSpaceModel, terms) -> tuple[tuple[bool, ...], str]:
+    """Where each contact term is read: at the lateral state y (the roll of the axle in the
+    energies and the gyroscopic moment), or on a track model at y − y_a, the position over the
+    rails (the rolling radii, contact angles, creep coefficients). Returns the flags and the
+    expression of y − y_a in ``x`` and ``u`` (None on a straight-track model)."""
+    y = model.state_symbols[model.state_names.index("y")]
+    alignment = [v for v in model.inputs if v.role == "track_alignment"]
+    over_rails = y - alignment[0].symbol if alignment else None
+    flags = []
+    for f in terms:
+        if f.args[0] not in (y, over_rails, RAILS):
+            raise ValueError(f"contact function {f} is read at {f.args[0]}: expected y or y - y_a")
+        flags.append(f.args[0] != y)
+    if not any(flags):
+        return tuple(flags), None
+    return tuple(flags), f"x[LATERAL_STATE] - u[{model.input_names.index(alignment[0].name)}]"
+
+
+def _contact_reading_source(model: StateSpaceModel, terms, dialect: str) -> str:
+    """The generated helper that reads the contact terms: ``_contact_terms`` (NumPy) or
+    ``_contact_geometry`` (CasADi), at y and, on a track model, at y − y_a."""
+    _, over_rails = _contact_reading(model, terms)
+    if dialect == "numpy":
+        head = ("\n\ndef _contact_terms(x, u, contact, scalar):\n"
+                '    """The values of CONTACT_TERMS, each read where CONTACT_OVER_RAILS says."""\n'
+                "    c = DEFAULT_CONTACT if contact is None else contact\n"
+                "    at_y = c.terms(x[LATERAL_STATE], scalar)\n")  # fmt: skip
+        if over_rails is None:
+            return head + "    return at_y\n"
+        return head + (f"    at_rails = c.terms({over_rails}, scalar)\n"
+                       "    return [r if o else a for a, r, o in zip(at_y, at_rails, "
+                       "CONTACT_OVER_RAILS)]\n")  # fmt: skip
+    head = ("\n\ndef _contact_geometry(contact_terms, x, u):\n"
+            '    """The Function of the contact terms at y and, where CONTACT_OVER_RAILS says, at '
+            'y - y_a."""\n'
+            "    at_y = contact_terms(x[LATERAL_STATE])\n")  # fmt: skip
+    if over_rails is None:
+        return head + "    return at_y\n"
+    return head + (f"    at_rails = contact_terms({over_rails})\n"
+                   "    return ca.vertcat(*[at_rails[i] if o else at_y[i] "
+                   "for i, o in enumerate(CONTACT_OVER_RAILS)])\n")  # fmt: skip
 
 
 @cache
@@ -350,23 +391,60 @@ def _symbol_names(model: StateSpaceModel) -> dict:
     }
 
 
+def _over_rails(model: StateSpaceModel):
+    """The track models read contact functions at y − y_a; the common-subexpression Jacobian
+    would split that argument off, so it is a symbol of its own, y_r, here: the expressions in
+    y_r and the Jacobians by the chain rule, ∂/∂y += ∂/∂y_r, ∂/∂y_a −= ∂/∂y_r."""
+    exprs = [*model.rhs, *model.output_exprs]
+    terms = contact_functions.contact_terms(exprs)
+    if not terms:
+        return list(model.rhs), list(model.output_exprs), None
+    y = model.state_symbols[model.state_names.index("y")]
+    moved = {f: f.func(RAILS) for f in terms if f.args[0] != y}
+    if not moved:
+        return list(model.rhs), list(model.output_exprs), None
+    alignment = [i for i, v in enumerate(model.inputs) if v.role == "track_alignment"]
+    if len(alignment) != 1 or {f.args[0] for f in moved} != {y - model.inputs[alignment[0]].symbol}:
+        raise ValueError(f"contact functions read at {sorted({str(f.args[0]) for f in moved})}: "
+                         "expected y or y - y_a")  # fmt: skip
+    rhs = [sp.sympify(e).xreplace(moved) for e in model.rhs]
+    outputs = [sp.sympify(e).xreplace(moved) for e in model.output_exprs]
+    return rhs, outputs, (model.state_names.index("y"), alignment[0])
+
+
+RAILS = sp.Symbol("y_over_rails", real=True)
+"""y_r = y − y_a, the lateral position over the rails, in the NumPy module's Jacobians."""
+
+
+def _rails_jacobian(rhs, variables, prefix, column: int | None, sign: int):
+    """∂rhs/∂variables by the chain rule, with ``sign`` ∂/∂y_r added to column ``column``."""
+    if column is None:
+        return chain_rule_jacobian(rhs, variables, prefix)
+    prelude, rows = chain_rule_jacobian(rhs, [*variables, RAILS], prefix)
+    return prelude, [
+        [e + sign * row[-1] if j == column else e for j, e in enumerate(row[:-1])] for row in rows
+    ]
+
+
 def python_source(model: StateSpaceModel, digest: str) -> str:
     """Plain-Python/NumPy module text for ``model``: the generated-module contract."""
     n, m, k = len(model.states), len(model.inputs), len(model.outputs)
     names = _symbol_names(model)
-    prelude, jac = chain_rule_jacobian(model.rhs, model.state_symbols, "d")
-    prelude_u, jac_u = chain_rule_jacobian(model.rhs, model.input_symbols, "e")
+    rhs_exprs, output_exprs, rails = _over_rails(model)
+    lateral, alignment = rails or (None, None)
+    prelude, jac = _rails_jacobian(rhs_exprs, model.state_symbols, "d", lateral, 1)
+    prelude_u, jac_u = _rails_jacobian(rhs_exprs, model.input_symbols, "e", alignment, -1)
     jac = [e for row in jac for e in row]
     jac_u = [e for row in jac_u for e in row]
     pieces = [e for _, e in (*prelude, *prelude_u)]
-    terms = contact_functions.contact_terms([*model.rhs, *pieces, *jac, *model.output_exprs])
+    terms = contact_functions.contact_terms([*rhs_exprs, *pieces, *jac, *output_exprs])
     held = [sp.Symbol(type(t).__name__) for t in terms]
     arguments = (*model.state_symbols, *model.input_symbols, *model.parameter_symbols(), *held)
     arglist = ", ".join(names.get(s, s.name) for s in arguments)
     rhs, jac_cells, outputs_exprs = (
-        _held(list(model.rhs), terms),
+        _held(rhs_exprs, terms),
         _held(jac, terms),
-        _held(list(model.output_exprs), terms),
+        _held(output_exprs, terms),
     )
     prelude = list(zip((z for z, _ in prelude), _held([e for _, e in prelude], terms), strict=True))
     prelude_u = list(
@@ -378,7 +456,11 @@ def python_source(model: StateSpaceModel, digest: str) -> str:
         _constants(model, digest),
     ]
     if terms:
-        out += [_contact_data_source(model, terms), _CONTACT_CLASS]
+        out += [
+            _contact_data_source(model, terms),
+            _CONTACT_CLASS,
+            _contact_reading_source(model, terms, "numpy"),
+        ]
         out.append("\n\nDEFAULT_CONTACT = Contact(_BREAKS, _COEFFICIENTS)\n")
     piecewise = any(sp.sympify(e).has(sp.Piecewise) for e in (*model.rhs, *model.output_exprs))
     out.append(_python_helpers(bool(terms), piecewise))
@@ -484,8 +566,9 @@ def casadi_source(model: StateSpaceModel, digest: str) -> str:
         signature, doc, contact = "build()", _CONE_BUILD_DOC, ""
     else:
         head += _contact_data_source(model, terms) + _CASADI_CONTACT
+        head += _contact_reading_source(model, terms, "casadi")
         signature, doc = "build(contact=None)", _PROFILE_BUILD_DOC
-        contact = "    geo = contact_function(contact)(x[LATERAL_STATE])\n" + _unpack(
+        contact = "    geo = _contact_geometry(contact_function(contact), x, u)\n" + _unpack(
             [sp.Symbol(type(t).__name__) for t in terms], "geo", names
         )
     functions = f'"""Functions ``{model.name}``: (x, u, p) -> xdot and ``{model.name}_outputs``: '
@@ -717,12 +800,14 @@ def manifest_entry(model: StateSpaceModel, art: Artefacts, files: dict) -> dict:
         extra["on_profiles"] = models.PROFILE_VARIANTS[model.name]
     if model.name in models.CREEP_VARIANTS:
         extra["creep_variants"] = dict(models.CREEP_VARIANTS[model.name])
+    if model.name in models.TRACK_VARIANTS:
+        extra["on_track"] = models.TRACK_VARIANTS[model.name]
     return {
         **extra,
         "description": model.description,
         **model.metadata,
         "states": _variables(model.states, "role", "unit", "description"),
-        "inputs": _variables(model.inputs, "unit", "acts_on", "description"),
+        "inputs": _variables(model.inputs, "role", "unit", "acts_on", "description"),
         "outputs": _variables(model.outputs, "role", "unit", "description"),
         "parameters": _variables(model.parameters, "unit", "constraint", "role", "description"),
         "closed_forms": closed_forms_of(model),

@@ -127,12 +127,14 @@ class GeneratedModel:
         self.parameters = tuple(v["name"] for v in e["parameters"])
         self.state_roles = tuple(v["role"] for v in e["states"])
         self.output_roles = tuple(v["role"] for v in e["outputs"])
+        self.input_roles = tuple(v.get("role", "") for v in e["inputs"])
         self.closed_forms = tuple(e.get("closed_forms", ()))
         self.effects = dict(e.get("effects", {}))
         self.equations_sha256 = e["equations_sha256"]
         self._closed: dict = {}
         self.contact_info = e.get("contact")
         self.on_profiles = e.get("on_profiles")
+        self.on_track = e.get("on_track")
         self._contact = None  # the module's Contact for a pair other than the generated one
         self.contact_key = "generated" if self.contact_info else None
 

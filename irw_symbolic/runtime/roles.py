@@ -26,8 +26,18 @@ CONTACT_ANGLE = "contact_angle"
 WHEEL_LATERAL_FORCE = "wheel_lateral_force"
 """Y: the lateral force of the rail on a wheel, towards the track centre."""
 WHEEL_VERTICAL_FORCE = "wheel_vertical_force"
+WEAR_NUMBER = "wear_number"
+"""Tγ of a wheel, N (track models)."""
 DERAILMENT_QUOTIENT = "derailment_quotient"
 """Y/Q of a wheel, which Nadal's limit bounds."""
+
+# inputs of the track models (the track as the wheelset meets it)
+TRACK_CURVATURE = "track_curvature"
+TRACK_CURVATURE_RATE = "track_curvature_rate"
+TRACK_ROLL = "track_roll"
+"""Cant and cross level as the roll angle of the track plane."""
+TRACK_ALIGNMENT = "track_alignment"
+TRACK_ROLES = (TRACK_CURVATURE, TRACK_CURVATURE_RATE, TRACK_ROLL, TRACK_ALIGNMENT)
 
 # parameters
 FORWARD_SPEED = "forward_speed"

@@ -51,7 +51,6 @@ from irw_symbolic.wheelset.symbols import (
     psi_t,
     t,
     v,
-    y_t,
 )
 
 CREEP_SPEEDS = ("wheel", "carrier")
@@ -76,9 +75,9 @@ SPEEDS = tuple(q.diff(t) for q in COORDINATES)
 """Generalized speeds (ẏ, ψ̇, θ̇_L, θ̇_R) = (ẏ, ψ̇, ω_L, ω_R)."""
 
 
-def _reference_speed(side: str, creep_speed: str) -> sp.Expr:
+def _reference_speed(side: str, creep_speed: str, track: bool = False) -> sp.Expr:
     if creep_speed == "wheel":
-        return kin.forward_speed(side)
+        return kin.forward_speed(side, track)
     if creep_speed == "carrier":
         return v
     raise ValueError(f"unknown creep speed {creep_speed!r}: expected one of {CREEP_SPEEDS}")
@@ -99,30 +98,36 @@ def _first_order_generalized_forces(loads, placeholders=()) -> dict[sp.Expr, sp.
 # --- creep (Section 2.1) -------------------------------------------------------------------
 
 
-def longitudinal_creepage(side: str, creep_speed: str = "wheel", geometry: str = "cone") -> sp.Expr:
+def longitudinal_creepage(
+    side: str, creep_speed: str = "wheel", geometry: str = "cone", track: bool = False
+) -> sp.Expr:
     """Kalker's longitudinal creepage ν_x of a wheel (the creepage of Eqs. 29–31, sign-reversed).
 
     The slip velocity of the wheel's material point at the contact along its heading,
     v cos ψ + ẏ sin ψ ∓ ... − ω r, kept to first order, over the reference speed:
     ν_Lx = ((v + bψ̇) − ω_L (r_0 − λy)) / (v + bψ̇) for ``creep_speed='wheel'``; on a real
-    profile pair the rolling radius is the tabulated r_0 + ρ_L(y).
+    profile pair the rolling radius is the tabulated r_0 + ρ_L(y). On a track (``track``), the
+    wheel runs over its rail at v (1 ± κb) + bψ̇ in a curve of curvature κ, on the radius of its
+    position over the rails y − y_a (:func:`irw_symbolic.wheelset.kinematics.frame_velocity`).
     """
     _, A, _ = kin.frames()
-    velocity = kin.wheel_material_velocity_at_contact(side, geometry)
+    velocity = kin.wheel_material_velocity_at_contact(side, geometry, track)
     slip = truncate(velocity.dot(A.x), kin.SMALL_MOTION, 1)
-    return slip / _reference_speed(side, creep_speed)
+    return slip / _reference_speed(side, creep_speed, track)
 
 
-def lateral_creepage(side: str, creep_speed: str = "wheel") -> sp.Expr:
+def lateral_creepage(side: str, creep_speed: str = "wheel", track: bool = False) -> sp.Expr:
     """Kalker's lateral creepage ν_y of a wheel: its direction of travel minus its heading.
 
     ν_Ly = ẏ/(v + bψ̇) − ψ for ``creep_speed='wheel'`` (the pattern of Eq. 4);
     ẏ/v − ψ for ``'carrier'`` (Eq. 3).
     """
-    return kin.travel_angle(side, _reference_speed(side, creep_speed)) - psi_t
+    return kin.travel_angle(side, _reference_speed(side, creep_speed, track), track) - psi_t
 
 
-def creep_coefficients(side: str, source: str = "fixed", geometry: str = "cone"):
+def creep_coefficients(
+    side: str, source: str = "fixed", geometry: str = "cone", track: bool = False
+):
     """A wheel's longitudinal and lateral creep coefficients (f_11, f_22), N.
 
     ``fixed``: the paper's k_11 and k_22 for both wheels. ``hertz-kalker`` (real profiles
@@ -141,42 +146,52 @@ def creep_coefficients(side: str, source: str = "fixed", geometry: str = "cone")
         return k_11, k_22
     if geometry != "profile":
         raise ValueError("Hertz-Kalker creep coefficients need a real profile pair")
-    load = wheel_normal_force(side, geometry) ** sp.Rational(2, 3)
-    return tuple(contact_function(f"kalker_{ii}_{side}")(y_t) * load for ii in ("11", "22"))
+    load = wheel_normal_force(side, geometry, track) ** sp.Rational(2, 3)
+    y_c = kin.contact_coordinate(track)
+    return tuple(contact_function(f"kalker_{ii}_{side}")(y_c) * load for ii in ("11", "22"))
 
 
 def longitudinal_creep_force(
-    side: str, creep_speed: str = "wheel", geometry: str = "cone", coefficients: str = "fixed"
+    side: str,
+    creep_speed: str = "wheel",
+    geometry: str = "cone",
+    coefficients: str = "fixed",
+    track: bool = False,
 ) -> sp.Expr:
     """Linear longitudinal creep force on a wheel along its heading, F_x = −k_11 ν_x.
 
     The force behind the k_11 terms of Eqs. (29)–(31): −k_11 times the paper's creepage ξ
     (with Hertz–Kalker ``coefficients``, the wheel's f_11 in place of k_11).
     """
-    f_11, _ = creep_coefficients(side, coefficients, geometry)
-    return -f_11 * longitudinal_creepage(side, creep_speed, geometry)
+    f_11, _ = creep_coefficients(side, coefficients, geometry, track)
+    return -f_11 * longitudinal_creepage(side, creep_speed, geometry, track)
 
 
 def lateral_creep_force(
-    side: str, creep_speed: str = "wheel", geometry: str = "cone", coefficients: str = "fixed"
+    side: str,
+    creep_speed: str = "wheel",
+    geometry: str = "cone",
+    coefficients: str = "fixed",
+    track: bool = False,
 ) -> sp.Expr:
     """Linear lateral creep force on a wheel across its heading, F_y = −k_22 ν_y (Eq. 4 terms).
 
     ``geometry`` is accepted as for the longitudinal force; the lateral creepage does not
     depend on the rolling radius.
     """
-    _, f_22 = creep_coefficients(side, coefficients, geometry)
-    return -f_22 * lateral_creepage(side, creep_speed)
+    _, f_22 = creep_coefficients(side, coefficients, geometry, track)
+    return -f_22 * lateral_creepage(side, creep_speed, track)
 
 
-def wheel_normal_force(side: str, geometry: str = "cone") -> sp.Expr:
+def wheel_normal_force(side: str, geometry: str = "cone", track: bool = False) -> sp.Expr:
     """The normal force N on a wheel: its vertical load W/2 (Eq. 6) over cos δ.
 
     On the cone, in the paper's small contact angle, W/2; on a real profile pair
     (W/2) √(1 + tan² δ(y)), which in flange contact is far above the wheel load.
     """
     if geometry == "profile":
-        return normal_load(side) * sp.sqrt(1 + kin.contact_angle_tangent(side, geometry) ** 2)
+        tan_delta = kin.contact_angle_tangent(side, geometry, track)
+        return normal_load(side) * sp.sqrt(1 + tan_delta**2)
     kin.side_sign(side)
     return normal_load(side)
 
@@ -186,29 +201,31 @@ SPEED_FLOOR = sp.Rational(1, 1000)
 law, so that it stays finite where a yawing wheel's forward speed passes through zero."""
 
 
-def slip_velocities(side: str, creep_speed: str = "wheel", geometry: str = "cone"):
+def slip_velocities(
+    side: str, creep_speed: str = "wheel", geometry: str = "cone", track: bool = False
+):
     """The slip of a wheel over its rail, (s_x, s_y) = V (ν_x, ν_y), and its rolling speed V:
     the numerators of the creepages of Eq. (4) (Eq. 3 with ``creep_speed='carrier'``)."""
-    speed = _reference_speed(side, creep_speed)
-    s_x = longitudinal_creepage(side, creep_speed, geometry) * speed
-    s_y = lateral_creepage(side, creep_speed) * speed
+    speed = _reference_speed(side, creep_speed, track)
+    s_x = longitudinal_creepage(side, creep_speed, geometry, track) * speed
+    s_y = lateral_creepage(side, creep_speed, track) * speed
     return sp.cancel(s_x), sp.expand(s_y), speed
 
 
-def _saturation_measures(side, creep_speed, geometry, coefficients):
+def _saturation_measures(side, creep_speed, geometry, coefficients, track=False):
     """(s_x, s_y, |f s|, V, N) of a wheel for a saturating law: its slip velocities, the
     resultant of the linear forces times V, regularised by :data:`SATURATION_FLOOR`, its rolling
     speed regularised by :data:`SPEED_FLOOR`, and its normal force."""
-    s_x, s_y, speed = slip_velocities(side, creep_speed, geometry)
-    f_11, f_22 = creep_coefficients(side, coefficients, geometry)
+    s_x, s_y, speed = slip_velocities(side, creep_speed, geometry, track)
+    f_11, f_22 = creep_coefficients(side, coefficients, geometry, track)
     resultant = sp.sqrt((f_11 * s_x) ** 2 + (f_22 * s_y) ** 2 + SATURATION_FLOOR**2)
     resultant -= SATURATION_FLOOR
     rolling = sp.sqrt(speed**2 + SPEED_FLOOR**2)
-    return s_x, s_y, resultant, rolling, wheel_normal_force(side, geometry)
+    return s_x, s_y, resultant, rolling, wheel_normal_force(side, geometry, track)
 
 
 def shen_hedrick_elkins_factor(
-    side: str, creep_speed: str, geometry: str, coefficients: str = "fixed"
+    side: str, creep_speed: str, geometry: str, coefficients: str = "fixed", track: bool = False
 ) -> sp.Expr:
     """Φ with F = −Φ (k_11 s_x, k_22 s_y): the linear creep forces saturated at μN (Shen,
     Hedrick & Elkins 1983).
@@ -221,7 +238,7 @@ def shen_hedrick_elkins_factor(
     regularised by :data:`SATURATION_FLOOR` and :data:`SPEED_FLOOR`.
     """
     _, _, resultant, rolling, normal = _saturation_measures(
-        side, creep_speed, geometry, coefficients
+        side, creep_speed, geometry, coefficients, track
     )
     limit = mu * normal
     u = resultant / (rolling * limit)
@@ -245,7 +262,7 @@ def polach_friction(slip_speed: sp.Expr) -> sp.Expr:
 
 
 def polach_factor(
-    side: str, creep_speed: str, geometry: str, coefficients: str = "fixed"
+    side: str, creep_speed: str, geometry: str, coefficients: str = "fixed", track: bool = False
 ) -> sp.Expr:
     """Φ with F = −Φ (f_11 s_x, f_22 s_y): Polach's method (Polach 1999, Vehicle System
     Dynamics Suppl. 33, 728–739), with the reduction factors k_A, k_S and the friction of
@@ -261,7 +278,7 @@ def polach_factor(
     √(|s|² + w_0²), :data:`SLIP_FLOOR` w_0, smooth where the slip vanishes.
     """
     s_x, s_y, resultant, rolling, normal = _saturation_measures(
-        side, creep_speed, geometry, coefficients
+        side, creep_speed, geometry, coefficients, track
     )
     slip = sp.sqrt(s_x**2 + s_y**2 + SLIP_FLOOR**2)
     eps = sp.pi / 4 * resultant / (rolling * polach_friction(slip) * normal)
@@ -293,6 +310,7 @@ def saturation_factors(
     geometry: str = "cone",
     law: str = "linear",
     coefficients: str = "fixed",
+    track: bool = False,
 ) -> dict[sp.Symbol, sp.Expr]:
     """Each wheel's saturation factor Φ under ``law`` (none for the linear law)."""
     _check_law(law)
@@ -300,7 +318,7 @@ def saturation_factors(
         return {}
     factor = _SATURATING[law]
     return {
-        saturation_symbol(side): factor(side, creep_speed, geometry, coefficients)
+        saturation_symbol(side): factor(side, creep_speed, geometry, coefficients, track)
         for side in kin.SIDES
     }
 
@@ -311,16 +329,17 @@ def creep_forces(
     geometry: str = "cone",
     law: str = "linear",
     coefficients: str = "fixed",
+    track: bool = False,
 ) -> tuple[sp.Expr, sp.Expr]:
     """The longitudinal and lateral creep forces on a wheel under the creep ``law``: the linear
     forces of Eqs. (28)–(31), or −Φ (f_11 s_x, f_22 s_y) with the wheel's
     :func:`saturation_symbol` Φ (Shen, Hedrick & Elkins 1983; Polach 1999, 2005)."""
     _check_law(law)
     if law == "linear":
-        F_x = longitudinal_creep_force(side, creep_speed, geometry, coefficients)
-        return F_x, lateral_creep_force(side, creep_speed, geometry, coefficients)
-    s_x, s_y, _ = slip_velocities(side, creep_speed, geometry)
-    f_11, f_22 = creep_coefficients(side, coefficients, geometry)
+        F_x = longitudinal_creep_force(side, creep_speed, geometry, coefficients, track)
+        return F_x, lateral_creep_force(side, creep_speed, geometry, coefficients, track)
+    s_x, s_y, _ = slip_velocities(side, creep_speed, geometry, track)
+    f_11, f_22 = creep_coefficients(side, coefficients, geometry, track)
     factor = saturation_symbol(side)
     return -factor * f_11 * s_x, -factor * f_22 * s_y
 
@@ -331,6 +350,7 @@ def creep_generalized_forces(
     geometry: str = "cone",
     law: str = "linear",
     coefficients: str = "fixed",
+    track: bool = False,
 ) -> dict[sp.Expr, sp.Expr]:
     """Generalized forces of the four creep forces (the creep terms of Eqs. 28–31).
 
@@ -344,8 +364,8 @@ def creep_generalized_forces(
     for side in kin.SIDES:
         Fx, Fy = sp.symbols(f"F_{side}x F_{side}y")
         placeholders += [Fx, Fy]
-        laws[Fx], laws[Fy] = creep_forces(side, creep_speed, geometry, law, coefficients)
-        velocity = kin.wheel_material_velocity_at_contact(side, geometry)
+        laws[Fx], laws[Fy] = creep_forces(side, creep_speed, geometry, law, coefficients, track)
+        velocity = kin.wheel_material_velocity_at_contact(side, geometry, track)
         loads.append((velocity, Fx * A.x + Fy * A.y))
     Q = _first_order_generalized_forces(loads, placeholders)
     return {q: Qi.xreplace(laws) for q, Qi in Q.items()}
@@ -360,7 +380,9 @@ def normal_load(side: str) -> sp.Expr:
     return W / 2
 
 
-def gravitational_restoring_force_component(side: str, geometry: str = "cone") -> sp.Expr:
+def gravitational_restoring_force_component(
+    side: str, geometry: str = "cone", track: bool = False
+) -> sp.Expr:
     """Eq. (6) terms F_Lgy, F_Rgy: the lateral component of a wheel's normal force.
 
     The wheel carries the vertical load W/2 (Eq. 6); its normal force N = (W/2)/cos δ leans by
@@ -370,22 +392,24 @@ def gravitational_restoring_force_component(side: str, geometry: str = "cone") -
     (δ up to 70° on S1002) is the flange force. Returned as a magnitude; on the left wheel it
     points to +y, on the right wheel to −y.
     """
-    return normal_load(side) * kin.contact_angle_tangent(side, geometry)
+    return normal_load(side) * kin.contact_angle_tangent(side, geometry, track)
 
 
-def _gravitational_loads(geometry: str):
+def _gravitational_loads(geometry: str, track: bool = False):
     N, _, _ = kin.frames()
     return [
         (
-            kin.contact_point(s, geometry).vel(N),
-            -kin.side_sign(s) * gravitational_restoring_force_component(s, geometry) * N.y,
+            kin.contact_point(s, geometry, track).vel(N),
+            -kin.side_sign(s) * gravitational_restoring_force_component(s, geometry, track) * N.y,
         )
         for s in kin.SIDES
     ]
 
 
 @cache
-def gravitational_generalized_forces(geometry: str = "cone") -> dict[sp.Expr, sp.Expr]:
+def gravitational_generalized_forces(
+    geometry: str = "cone", track: bool = False
+) -> dict[sp.Expr, sp.Expr]:
     """Generalized forces of the two gravitational restoring forces (Eqs. 6–7).
 
     The lateral components act along the track's y axis — a knife-edge rail's normal force
@@ -394,7 +418,7 @@ def gravitational_generalized_forces(geometry: str = "cone") -> dict[sp.Expr, sp
     so it works through the carrier only. To first order: Q_y = F_Lgy − F_Rgy (Eq. 6),
     Q_ψ = (F_Lgy + F_Rgy) b ψ (Eq. 7).
     """
-    return _first_order_generalized_forces(_gravitational_loads(geometry))
+    return _first_order_generalized_forces(_gravitational_loads(geometry, track))
 
 
 def gravitational_restoring_force() -> sp.Expr:

@@ -43,7 +43,20 @@ from sympy.physics.vector import Point, ReferenceFrame
 
 from irw_symbolic.mechanics.truncation import truncate
 from irw_symbolic.wheelset.contact_functions import contact_function
-from irw_symbolic.wheelset.symbols import b, lam, psi_t, r_0, t, theta_L_t, theta_R_t, v, y_t
+from irw_symbolic.wheelset.symbols import (
+    b,
+    kappa_t,
+    lam,
+    phi_c_t,
+    psi_t,
+    r_0,
+    t,
+    theta_L_t,
+    theta_R_t,
+    v,
+    y_a_t,
+    y_t,
+)
 
 GEOMETRIES = ("cone", "profile")
 """``cone``: the paper's linear cone, Eqs. (5) and (15); ``profile``: tabulated contact functions
@@ -62,6 +75,13 @@ SMALL_MOTION = (
     sp.Derivative(psi_t, t),
     y_t,
     psi_t,
+    # the track's departures from a straight, level, perfect line (the track models' inputs):
+    # curvature b/R ~ 10⁻³–10⁻², cant and cross level, alignment — small like the motion
+    sp.Derivative(kappa_t, t),
+    kappa_t,
+    phi_c_t,
+    sp.Derivative(y_a_t, t),
+    y_a_t,
 )
 
 
@@ -85,28 +105,57 @@ def spin_angle(side: str) -> sp.Expr:
     return _SPIN[side]
 
 
-def rolling_radius(side: str, geometry: str = "cone") -> sp.Expr:
+def contact_coordinate(track: bool = False) -> sp.Expr:
+    """The lateral position of the wheelset *relative to its rails*, which the contact sees.
+
+    On the perfect track the paper takes, y itself. On a track with a lateral alignment
+    irregularity y_a (the displacement of the track centre line, towards +y), y − y_a: the
+    rolling radii, contact angles and normal forces are those of the wheelset's position over
+    the rails, while its inertia and the frame it is joined to see y.
+    """
+    return y_t - y_a_t if track else y_t
+
+
+def track_rate() -> sp.Expr:
+    """Ω = v κ: the yaw rate of the track-following frame, which moves along a track of
+    curvature κ at the speed v (Esveld 2001, on curves; the frame of the curving analyses in
+    Wickens, *Fundamentals of Rail Vehicle Dynamics*, 2003, §5)."""
+    return v * kappa_t
+
+
+def track_roll() -> sp.Expr:
+    """φ_c: the roll of the track plane, cant and cross level together (> 0 raising the left
+    rail, so that gravity then has the component g sin φ_c towards +y in the track plane)."""
+    return phi_c_t
+
+
+def rolling_radius(side: str, geometry: str = "cone", track: bool = False) -> sp.Expr:
     """Rolling radius of a linear cone of conicity λ (Eq. 5 context; r_L = r_0 − λy, Section 2.4).
 
     A lateral shift y to the right moves the right rail's contact onto a larger radius:
     r_L = r_0 − λy, r_R = r_0 + λy. On a real profile pair, r_0 + ρ(y) with the tabulated ρ.
+    With ``track``, at the position over the rails y − y_a (:func:`contact_coordinate`).
     """
+    y_c = contact_coordinate(track)
     if _geometry(geometry) == "profile":
-        return r_0 + contact_function(f"rho_{side}")(y_t)
-    return r_0 + side_sign(side) * lam * y_t
+        return r_0 + contact_function(f"rho_{side}")(y_c)
+    return r_0 + side_sign(side) * lam * y_c
 
 
-def roll_angle(geometry: str = "cone") -> sp.Expr:
+def roll_angle(geometry: str = "cone", track: bool = False) -> sp.Expr:
     """Roll angle of the axle forced by the cone, the roll constraint of Eq. (15).
 
     The wheel centres stand r_L and r_R above their rails, 2b apart; with z down, a higher right
     wheel is a negative roll about x. To first order in the angle,
     α = −(r_R − r_L)/(2b) = −(λ/b) y, whose rate is Eq. (15): α̇ = −(λ/b) ẏ. On a real profile
-    pair, the tabulated α(y) of the rigid contact (both wheels touching their rails).
+    pair, the tabulated α(y) of the rigid contact (both wheels touching their rails). With
+    ``track``, the roll relative to the rails at y − y_a, which turns the contact angles (the
+    frames and energies take the roll of the wheelset's own y).
     """
     if _geometry(geometry) == "profile":
-        return contact_function("alpha")(y_t)
-    return sp.cancel(-(rolling_radius("R") - rolling_radius("L")) / (2 * b))
+        return contact_function("alpha")(contact_coordinate(track))
+    radii = (rolling_radius(side, track=track) for side in ("R", "L"))
+    return sp.cancel(-(next(radii) - next(radii)) / (2 * b))
 
 
 def roll_rate(geometry: str = "cone") -> sp.Expr:
@@ -114,7 +163,7 @@ def roll_rate(geometry: str = "cone") -> sp.Expr:
     return sp.diff(roll_angle(geometry), t)
 
 
-def contact_angle(side: str, delta_0: sp.Expr = lam) -> sp.Expr:
+def contact_angle(side: str, delta_0: sp.Expr = lam, track: bool = False) -> sp.Expr:
     """Eq. (5): contact angle of a wheel, the cone's nominal angle δ_0 turned by the roll.
 
     Rolling the axle by α about x turns the left wheel's contact normal, which leans towards the
@@ -122,15 +171,15 @@ def contact_angle(side: str, delta_0: sp.Expr = lam) -> sp.Expr:
     δ_L = δ_0 + α, δ_R = δ_0 − α. For a linear cone of conicity λ the nominal contact angle is
     δ_0 = λ (small-angle), so δ_L = λ(1 − y/b), δ_R = λ(1 + y/b).
     """
-    return sp.expand(delta_0 - side_sign(side) * roll_angle())
+    return sp.expand(delta_0 - side_sign(side) * roll_angle(track=track))
 
 
-def contact_angle_tangent(side: str, geometry: str = "cone") -> sp.Expr:
+def contact_angle_tangent(side: str, geometry: str = "cone", track: bool = False) -> sp.Expr:
     """tan δ of a wheel's contact angle: Eq. (5)'s δ on the cone, in the paper's small angle
-    (tan δ ≈ δ), or the tabulated tan δ(y) of a real profile pair."""
+    (tan δ ≈ δ), or the tabulated tan δ(y) of a real profile pair (at y − y_a with ``track``)."""
     if _geometry(geometry) == "profile":
-        return contact_function(f"tan_delta_{side}")(y_t)
-    return contact_angle(side)
+        return contact_function(f"tan_delta_{side}")(contact_coordinate(track))
+    return contact_angle(side, track=track)
 
 
 @cache
@@ -186,31 +235,48 @@ def _wheel_centre(side: str, roll: bool, geometry: str) -> Point:
     return centre
 
 
-def contact_point(side: str, geometry: str = "cone") -> Point:
+def contact_point(side: str, geometry: str = "cone", track: bool = False) -> Point:
     """Geometric contact point of a wheel with its knife-edge rail.
 
     Under the wheel centre in the heading frame A, at the rolling radius: O ± b A.y + r A.z.
     Its velocity in N is the rate of that position (the rolling radius changes with y).
     """
-    return _contact_point(side, _geometry(geometry))
+    return _contact_point(side, _geometry(geometry), bool(track))
 
 
 @cache
-def _contact_point(side: str, geometry: str) -> Point:
+def _contact_point(side: str, geometry: str, track: bool) -> Point:
     N, A, _ = frames()
-    radius = rolling_radius(side, geometry)
-    point = wheel_centre(side, roll=False).locatenew(f"C_{side}", radius * A.z)
+    radius = rolling_radius(side, geometry, track)
+    point = wheel_centre(side, roll=False).locatenew(f"C_{side}{'_track' if track else ''}",
+                                                     radius * A.z)  # fmt: skip
     point.set_vel(N, point.pos_from(carrier_centre()).dt(N) + carrier_centre().vel(N))
     return point
 
 
-def wheel_centre_ground_velocity(side: str):
-    """Ground velocity of a wheel centre in the heading kinematics: v N.x + ẏ N.y ∓ ψ̇ b A.x."""
+def frame_velocity(position, track: bool = False):
+    """Ground velocity of the point of the track-following frame N at ``position`` (from the
+    track centre line under the carrier): v N.x on the straight track; in a curve the frame
+    also turns at Ω = vκ about N.z (:func:`track_rate`), so v N.x + Ω N.z × r. Its forward
+    component v (1 − κ r_y) is the speed of the rail at the lateral position r_y: the outer
+    rail of a curve (κ > 0: the left one, r_y = −b) runs at v (1 + κb), the inner at v (1 − κb),
+    the difference of path lengths a curve imposes on the two wheels (Wickens 2003, §5.1)."""
     N, _, _ = frames()
-    return v * N.x + wheel_centre(side, roll=False).vel(N)
+    if not track:
+        return v * N.x
+    return v * N.x + (track_rate() * N.z).cross(position)
 
 
-def wheel_material_velocity_at_contact(side: str, geometry: str = "cone"):
+def wheel_centre_ground_velocity(side: str, track: bool = False):
+    """Ground velocity of a wheel centre in the heading kinematics: v N.x + ẏ N.y ∓ ψ̇ b A.x,
+    plus, in a curve, the frame's turning at the wheel centre (:func:`frame_velocity`)."""
+    N, _, _ = frames()
+    centre = wheel_centre(side, roll=False)
+    position = centre.pos_from(carrier_centre()) + y_t * N.y
+    return frame_velocity(position, track) + centre.vel(N)
+
+
+def wheel_material_velocity_at_contact(side: str, geometry: str = "cone", track: bool = False):
     """Ground velocity of the wheel's material point at the contact: the slip of Eqs. (29)–(31).
 
     The wheel centre's ground velocity plus the spin −θ̇ A.y about the centre acting on the
@@ -219,20 +285,22 @@ def wheel_material_velocity_at_contact(side: str, geometry: str = "cone"):
     """
     _, A, _ = frames()
     spin = -spin_angle(side).diff(t) * A.y
-    return wheel_centre_ground_velocity(side) + spin.cross(rolling_radius(side, geometry) * A.z)
+    radius = rolling_radius(side, geometry, track)
+    return wheel_centre_ground_velocity(side, track) + spin.cross(radius * A.z)
 
 
-def forward_speed(side: str) -> sp.Expr:
+def forward_speed(side: str, track: bool = False) -> sp.Expr:
     """Eq. (2): forward speed of a wheel, v_L = v + bψ̇, v_R = v − bψ̇.
 
     The component of the wheel centre's ground velocity along its heading A.x,
-    v cos ψ + ẏ sin ψ ∓ bψ̇, kept to first order in the small motion.
+    v cos ψ + ẏ sin ψ ∓ bψ̇, kept to first order in the small motion. In a curve (``track``)
+    v + b(ψ̇ + vκ) on the left, v − b(ψ̇ + vκ) on the right: the yaw rate over the ground.
     """
     _, A, _ = frames()
-    return truncate(wheel_centre_ground_velocity(side).dot(A.x), SMALL_MOTION, order=1)
+    return truncate(wheel_centre_ground_velocity(side, track).dot(A.x), SMALL_MOTION, order=1)
 
 
-def travel_angle(side: str, reference_speed: sp.Expr | None = None) -> sp.Expr:
+def travel_angle(side: str, reference_speed: sp.Expr | None = None, track: bool = False) -> sp.Expr:
     """Direction of travel of a wheel over the track, as a small angle from the track's x axis.
 
     The lateral and forward components of the wheel centre's ground velocity, each kept to
@@ -241,6 +309,6 @@ def travel_angle(side: str, reference_speed: sp.Expr | None = None) -> sp.Expr:
     model, Eq. 3).
     """
     N, _, _ = frames()
-    lateral = truncate(wheel_centre_ground_velocity(side).dot(N.y), SMALL_MOTION, order=1)
-    speed = forward_speed(side) if reference_speed is None else reference_speed
+    lateral = truncate(wheel_centre_ground_velocity(side, track).dot(N.y), SMALL_MOTION, order=1)
+    speed = forward_speed(side, track) if reference_speed is None else reference_speed
     return lateral / speed

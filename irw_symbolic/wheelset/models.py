@@ -49,7 +49,7 @@ from irw_symbolic.mechanics.state_space import (
 )
 from irw_symbolic.mechanics.truncation import truncate
 from irw_symbolic.runtime.parameters import CONSTRAINTS, PARAMETER_ROLES, UNITS
-from irw_symbolic.wheelset import actuators, energies, forces, kinematics
+from irw_symbolic.wheelset import actuators, energies, forces, kinematics, track
 from irw_symbolic.wheelset import symbols as s
 
 GYROSCOPIC = ("moment", "full", "none")
@@ -87,6 +87,10 @@ class Effects:
     creep_coefficients : {'fixed', 'hertz-kalker'}
         The paper's k_11, k_22, or each wheel's from its Hertz contact patch and Kalker's
         coefficients at the contact point of y (real profiles only).
+    track : bool
+        The paper's straight, perfect track, or the track as it is (:mod:`irw_symbolic.
+        wheelset.track`): the frame follows a track of curvature κ with cant and cross level
+        φ_c and alignment y_a, which become inputs.
     """
 
     creep_speed: str = "wheel"
@@ -98,6 +102,7 @@ class Effects:
     geometry: str = "cone"
     creep_law: str = "linear"
     creep_coefficients: str = "fixed"
+    track: bool = False
 
     def __post_init__(self):
         if self.creep_speed not in forces.CREEP_SPEEDS:
@@ -125,10 +130,16 @@ class Effects:
             raise ValueError("Hertz-Kalker creep coefficients need geometry='profile'")
 
     @property
-    def creep(self) -> tuple[str, str, str, str]:
+    def creep(self) -> tuple[str, str, str, str, bool]:
         """The arguments of the creep force elements: (creep_speed, geometry, creep_law,
-        creep_coefficients)."""
-        return self.creep_speed, self.geometry, self.creep_law, self.creep_coefficients
+        creep_coefficients, track)."""
+        return (
+            self.creep_speed,
+            self.geometry,
+            self.creep_law,
+            self.creep_coefficients,
+            self.track,
+        )
 
 
 @dataclass(frozen=True)
@@ -150,6 +161,11 @@ G2 = Effects()
 CLASSICAL = Effects(
     creep_speed="carrier", gravitational_restoring=False, gyroscopic="none", roll_inertia=False
 )
+
+TRACK_INPUTS = tuple(s.TRACK_INPUTS)
+"""The inputs a track model adds after its actuators: κ, κ̇, φ_c, y_a."""
+_IRW_INPUTS = ("T_L", "T_R", "M_psi")
+_SOLID_INPUTS = ("T", "M_psi")
 
 _REAL_CONTACT = replace(
     G2, geometry="profile", creep_law="polach", creep_coefficients="hertz-kalker"
@@ -235,6 +251,32 @@ MODELS: dict[str, ModelSpec] = {
             "solid",
             ("T", "M_psi"),
         ),
+        ModelSpec(
+            "g2_irw_track",
+            "G2-IRW on the track as it is: curvature, cant and cross level, alignment as inputs",
+            replace(G2, track=True),
+            inputs=(*_IRW_INPUTS, *TRACK_INPUTS),
+        ),
+        ModelSpec(
+            "solid_wheelset_track",
+            "solid wheelset on the track as it is: curvature, cant and cross level, alignment",
+            replace(G2, track=True),
+            "solid",
+            (*_SOLID_INPUTS, *TRACK_INPUTS),
+        ),
+        ModelSpec(
+            "g2_irw_profile_track",
+            "G2-IRW on a real profile pair and the track as it is (curves, irregularities)",
+            replace(G2, geometry="profile", track=True),
+            inputs=(*_IRW_INPUTS, *TRACK_INPUTS),
+        ),
+        ModelSpec(
+            "solid_wheelset_profile_track",
+            "solid wheelset on a real profile pair and the track as it is (curves, irregularities)",
+            replace(G2, geometry="profile", track=True),
+            "solid",
+            (*_SOLID_INPUTS, *TRACK_INPUTS),
+        ),
     )
 }
 
@@ -257,6 +299,15 @@ CREEP_VARIANTS = {
 }
 """The model each linear-creep model becomes under another creep law (``--creep``)."""
 
+TRACK_VARIANTS = {
+    "g2_irw": "g2_irw_track",
+    "solid_wheelset": "solid_wheelset_track",
+    "g2_irw_profile": "g2_irw_profile_track",
+    "solid_wheelset_profile": "solid_wheelset_profile_track",
+}
+"""The model each straight-track model becomes on a curve or with irregularities
+(``--curve-radius``, ``--cant``, ``--irregularity``); with zero track inputs it is that model."""
+
 ABLATIONS = ("g2_irw_no_gyroscopic", "g2_irw_no_gravitational", "g2_irw_carrier_creep")
 
 
@@ -273,10 +324,12 @@ def generalized_forces(effects: Effects) -> dict[sp.Expr, sp.Expr]:
     geometry = effects.geometry
     parts = [forces.creep_generalized_forces(*effects.creep)]
     if effects.gravitational_restoring:
-        parts.append(forces.gravitational_generalized_forces(geometry))
+        parts.append(forces.gravitational_generalized_forces(geometry, effects.track))
     if effects.gyroscopic == "moment":
         parts.append(forces.gyroscopic_generalized_forces(geometry))
     parts.append(actuators.actuator_generalized_forces())
+    if effects.track:
+        parts.append(track.track_generalized_forces())
     return {q: sp.Add(*(p.get(q, 0) for p in parts)) for q in s.COORDINATES}
 
 
@@ -295,6 +348,8 @@ def lagrange_equations(effects: Effects) -> tuple[sp.Expr, ...]:
     """
     geometry = effects.geometry
     T = energies.kinetic_energy(roll=effects.roll_inertia, geometry=geometry)
+    if effects.track:
+        T += track.track_frame_kinetic_energy(effects.roll_inertia, geometry)
     V = energies.potential_energy(yaw_spring=effects.yaw_spring, geometry=geometry)
     D = energies.dissipation_function(yaw_damper=effects.yaw_damper)
     Q = generalized_forces(effects)
@@ -310,7 +365,17 @@ def lagrange_equations(effects: Effects) -> tuple[sp.Expr, ...]:
     return eqs
 
 
-_MOTION = (s.y_dot, s.y_ddot, s.psi, s.psi_dot, s.psi_ddot, s.omega_L_dot, s.omega_R_dot)
+_MOTION = (
+    s.y_dot,
+    s.y_ddot,
+    s.psi,
+    s.psi_dot,
+    s.psi_ddot,
+    s.omega_L_dot,
+    s.omega_R_dot,
+    *s.TRACK_INPUTS.values(),
+    s.y_a_dot,
+)
 """The small motion in state symbols, y aside: on a real profile pair y is kept whole."""
 
 
@@ -415,7 +480,15 @@ _INPUT_INFO = {
     "T_R": ("N*m", "theta_R", "hub-motor drive torque on the right wheel"),
     "T": ("N*m", "theta", "drive torque on the solid axle"),
     "M_psi": ("N*m", "psi", "yaw torque of an actuator between carrier and frame"),
-}
+    "kappa": ("1/m", "track", "curvature of the track centre line (> 0 turning towards +y)",
+              "track_curvature"),
+    "kappa_dot": ("1/(m*s)", "track", "rate of the curvature, v dkappa/ds",
+                  "track_curvature_rate"),
+    "phi_c": ("rad", "track", "roll of the track plane: cant and cross level (> 0 raising the "
+              "left rail)", "track_roll"),
+    "y_a": ("m", "track", "lateral alignment of the track centre line (towards +y)",
+            "track_alignment"),
+}  # fmt: skip
 
 _FORM_STATES = {
     "wheels": ("y", "y_dot", "psi", "psi_dot", "omega_L", "omega_R"),
@@ -456,8 +529,8 @@ def _state(name: str) -> Variable:
 
 
 def _input(name: str) -> Variable:
-    unit, acts_on, text = _INPUT_INFO[name]
-    return Variable(name, s.INPUT_SYMBOLS[name], "", unit, text, acts_on)
+    unit, acts_on, text, *role = _INPUT_INFO[name]
+    return Variable(name, s.INPUT_SYMBOLS[name], "".join(role), unit, text, acts_on)
 
 
 def _creep_outputs(spec: ModelSpec) -> list[Variable]:
@@ -478,6 +551,8 @@ def _creep_outputs(spec: ModelSpec) -> list[Variable]:
                     f"{text} creep force on the {'left' if side == 'L' else 'right'} wheel",
                 )
             )
+    if spec.effects.track:
+        out += _wear_outputs(spec)
     if spec.effects.creep_speed == "wheel":
         # a saturating law has no creep singularity: its forward speeds are not a limit
         role = "creep_reference_speed" if spec.effects.creep_law == "linear" else "wheel_speed"
@@ -485,12 +560,29 @@ def _creep_outputs(spec: ModelSpec) -> list[Variable]:
             out.append(
                 Variable(
                     f"v_{side}",
-                    s.snapshot(kinematics.forward_speed(side)),
+                    s.snapshot(kinematics.forward_speed(side, e.track)),
                     role,
                     "m/s",
                     "forward speed of the wheel, the denominator of its creepages (Eqs. 2, 4)",
                 )
             )
+    return out
+
+
+def _wear_outputs(spec: ModelSpec) -> list[Variable]:
+    """Each wheel's wear number Tγ = −(F_x ν_x + F_y ν_y), N: the energy its creep forces
+    dissipate per unit distance rolled (Pearce & Sherratt, *Wear* 144, 1991, 343–351; the
+    T-gamma of curving studies), k_11 ν_x² + k_22 ν_y² under the linear law."""
+    e = spec.effects
+    out = []
+    for side in kinematics.SIDES:
+        F_x, F_y = forces.creep_forces(side, *e.creep)
+        nu_x = forces.longitudinal_creepage(side, e.creep_speed, e.geometry, e.track)
+        nu_y = forces.lateral_creepage(side, e.creep_speed, e.track)
+        expr = s.snapshot(-(F_x * nu_x + F_y * nu_y)).xreplace(_spins(spec))
+        wheel = "left" if side == "L" else "right"
+        out.append(Variable(f"T_gamma_{side}", expr, "wear_number", "N",
+                            f"wear number T-gamma of the {wheel} wheel"))  # fmt: skip
     return out
 
 
@@ -526,7 +618,7 @@ def _outputs(spec: ModelSpec) -> tuple[Variable, ...]:
     if spec.form != "classical":
         out += _creep_outputs(spec)
     if spec.effects.geometry == "profile":
-        out += _contact_outputs()
+        out += _contact_outputs(spec.effects.track)
     if spec.form != "classical":
         out += _wheel_force_outputs(spec)
     return tuple(out)
@@ -550,7 +642,7 @@ def _wheel_force_outputs(spec: ModelSpec) -> list[Variable]:
         _, lateral_creep = forces.creep_forces(side, *e.creep)
         Y = sign * lateral_creep
         if e.gravitational_restoring:
-            Y += forces.gravitational_restoring_force_component(side, e.geometry)
+            Y += forces.gravitational_restoring_force_component(side, e.geometry, e.track)
         Y = s.snapshot(Y).xreplace(spins)
         Q = s.snapshot(forces.normal_load(side))
         out += [
@@ -564,13 +656,13 @@ def _wheel_force_outputs(spec: ModelSpec) -> list[Variable]:
     return out
 
 
-def _contact_outputs() -> list[Variable]:
+def _contact_outputs(track: bool = False) -> list[Variable]:
     """Each wheel's contact angle δ(y) and the lateral share of its normal force, (W/2) tan δ
     (Eq. 6 on a real profile pair; the flange force in flange contact)."""
     out = []
     for side in kinematics.SIDES:
         wheel = "left" if side == "L" else "right"
-        tan_delta = s.snapshot(kinematics.contact_angle_tangent(side, "profile"))
+        tan_delta = s.snapshot(kinematics.contact_angle_tangent(side, "profile", track))
         out.append(
             Variable(
                 f"delta_{side}",
@@ -582,7 +674,7 @@ def _contact_outputs() -> list[Variable]:
         )
     for side in kinematics.SIDES:
         wheel = "left" if side == "L" else "right"
-        lateral = s.snapshot(forces.gravitational_restoring_force_component(side, "profile"))
+        lateral = s.snapshot(forces.gravitational_restoring_force_component(side, "profile", track))
         out.append(
             Variable(
                 f"N_{side}y",

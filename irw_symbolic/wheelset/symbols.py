@@ -90,6 +90,19 @@ INPUT_SYMBOLS: dict[str, sp.Symbol] = {
     name: sp.Symbol(name, real=True) for name in ("T_L", "T_R", "T", "M_psi")
 }
 
+#: The track as the wheelset meets it, as functions of time (the track models' inputs): the
+#: curvature κ of the track centre line at the wheelset (1/m, > 0 turning towards +y), the roll
+#: angle φ_c of the track plane (cant and cross level, rad, > 0 raising the left rail) and the
+#: lateral alignment y_a of the track centre line (m, towards +y).
+kappa_t, phi_c_t, y_a_t = dynamicsymbols("kappa phi_c y_a")
+TRACK_FUNCTIONS: tuple[sp.Expr, ...] = (kappa_t, phi_c_t, y_a_t)
+kappa, kappa_dot = sp.symbols("kappa kappa_dot", real=True)
+phi_c, y_a, y_a_dot = sp.symbols("phi_c y_a y_a_dot", real=True)
+#: The track inputs by name, in the order the track models list them after their actuators.
+TRACK_INPUTS: dict[str, sp.Symbol] = {"kappa": kappa, "kappa_dot": kappa_dot, "phi_c": phi_c,
+                                      "y_a": y_a}  # fmt: skip
+INPUT_SYMBOLS.update(TRACK_INPUTS)
+
 #: Total vertical load carried by the two wheels, W = (m_C + 2 m_W) g + F_Lz + F_Rz (Eqs. 6–7).
 W = (m_C + 2 * m_W) * g + F_Lz + F_Rz
 
@@ -107,6 +120,11 @@ def _snapshot_map() -> dict[sp.Expr, sp.Symbol]:
         d(theta_L_t, t): omega_L,
         d(theta_R_t, (t, 2)): omega_R_dot,
         d(theta_R_t, t): omega_R,
+        d(kappa_t, t): kappa_dot,
+        kappa_t: kappa,
+        phi_c_t: phi_c,
+        d(y_a_t, t): y_a_dot,
+        y_a_t: y_a,
     }
 
 
