@@ -128,17 +128,28 @@ def _cmd_simulate(args) -> int:
         model = model_on_profiles(model, track, creep=args.creep)
         params = _parameters(args, args.condition, model)  # the variant may need more (mu)
     inputs = _inputs(args.input)
+    layout = _layout(args)
+    run_inputs, output_step = inputs, args.output_step
+    if layout is not None:
+        from irw_symbolic.runtime import roles
+        from irw_symbolic.runtime.track.inputs import model_on_track, output_step_for
+
+        model = model_on_track(model)
+        v = float(params[roles.require_parameter(model, roles.FORWARD_SPEED)])
+        run_inputs = layout.track_input(v, args.t_end).inputs_of(model, v, inputs)
+        if output_step is None:
+            output_step = output_step_for(layout, v, args.t_end)
     run = simulate(
         model,
         params,
         y0=args.y0,
         t_end=args.t_end,
         backend=args.backend,
-        inputs=inputs,
+        inputs=run_inputs,
         flange_clearance=args.flange_clearance,
         flange_lead=args.flange_lead,
         nadal_duration=args.nadal_duration,
-        output_step=args.output_step,
+        output_step=output_step,
     )
     result = classify(run)
     if args.csv:
@@ -155,6 +166,13 @@ def _cmd_simulate(args) -> int:
         )
     dw = run.delta_omega
     report = _run_report(run, result, model, args.condition, model.input_vector(inputs))
+    if layout is not None:
+        from irw_symbolic.runtime.track.response import response_statistics
+
+        report["track"] = layout.record()
+        report["response"] = response_statistics(run, model)
+        if isinstance(run_inputs, dict):
+            report["inputs"] = run_inputs
     if args.json:
         print(json.dumps(report))
     else:
@@ -581,6 +599,12 @@ def _cmd_sweep(args) -> int:
 
         base = profile_model_name(args.model) if track is not None else args.model
         creep_model_name(base, args.creep)
+    layout = _layout(args)
+    if layout is not None:
+        from irw_symbolic.runtime.on_profiles import model_on_profiles
+        from irw_symbolic.runtime.track.inputs import model_on_track
+
+        model_on_track(model_on_profiles(args.model, track))  # a one-line error now
     out = Path(args.out)
     started = time.perf_counter()
     try:
@@ -597,6 +621,7 @@ def _cmd_sweep(args) -> int:
             track=track,
             creep=args.creep,
             nadal_duration=args.nadal_duration,
+            layout=layout,
         )
     except KeyboardInterrupt:
         print(
@@ -631,6 +656,51 @@ def _cmd_sweep(args) -> int:
         )
         print(f"atlas written to {args.atlas}")
     return 0
+
+
+def _cmd_curving(args) -> int:
+    from irw_symbolic.runtime import roles
+    from irw_symbolic.runtime.track.curving import steady_curving
+    from irw_symbolic.runtime.track.inputs import model_on_track
+
+    model = _model(args.model)
+    probe = _parameters(args, args.condition, model, require_speed=False)
+    track = _track(args, probe)
+    if track is not None:
+        from irw_symbolic.runtime.on_profiles import model_on_profiles
+
+        model = model_on_profiles(model, track)
+    model = model_on_track(model)
+    params = _parameters(args, args.condition, model, require_speed=False)
+    speed = roles.require_parameter(model, roles.FORWARD_SPEED)
+    if args.v is None and (args.condition is None or "V" not in args.condition.upper()):
+        from irw_symbolic.runtime.track.inputs import constant_curve
+
+        curve = constant_curve(args.curve_radius, args.cant)
+        params[speed] = curve.balancing_speed(params["g"]) if args.cant else DEFAULT_CURVING_SPEED
+    if not params[speed] > 0:
+        raise UsageError(f"--v must be positive, got {params[speed]}")
+    state = steady_curving(model, params, args.curve_radius, args.cant)
+    details = state.to_json()
+    report = {k: details.pop(k) for k in ("model", "curve_radius", "v", "state")}
+    report.update(y=state.y, psi=state.psi, delta_omega=details.pop("wheel_speed_difference"),
+                  y_over_q=details.pop(roles.DERAILMENT_QUOTIENT), **details)  # fmt: skip
+    if args.json:
+        print(json.dumps(report))
+        return 0
+    deficiency = state.cant_deficiency * 1e3
+    print(f"{model.name} in R = {args.curve_radius:g} m, cant {args.cant * 1e3:g} mm at "
+          f"v = {state.v:.3g} m/s (cant deficiency {deficiency:.1f} mm)")  # fmt: skip
+    print(f"  y = {state.y * 1e3:.3f} mm, psi = {state.psi * 1e3:.4f} mrad, T-gamma = "
+          f"{state.wear_number:.3g} N, flange contact: {state.flange_contact}")  # fmt: skip
+    if state.beyond_validity:
+        print("  the steady state lies beyond the model's contact (cone: 32 mm; profile: the "
+              "flange climb): the wheelset runs on its flange there")  # fmt: skip
+    return 0
+
+
+DEFAULT_CURVING_SPEED = 10.0
+"""m/s: the speed of ``irw curving`` on an uncanted curve without ``--v`` or a condition."""
 
 
 def _cmd_conicity(args) -> int:
@@ -802,6 +872,59 @@ def _add_run_options(parser):
     """Options of a single run, shared by ``simulate`` and ``sweep``."""
     _add_run_time_options(parser)
     _add_contact_options(parser)
+    _add_layout_options(parser)
+
+
+def _add_curve_options(parser, required: bool = False):
+    parser.add_argument(
+        "--curve-radius",
+        type=float,
+        required=required,
+        metavar="R",
+        help="run in a constant curve of radius R, m (> 0 turning towards +y, the right rail)",
+    )
+    parser.add_argument("--cant", type=float, default=0.0, metavar="C",
+                        help="cant of the curve, m, on the outer rail (default 0)")  # fmt: skip
+
+
+def _add_layout_options(parser):
+    """The track as it is: a curve and irregularities (the track models)."""
+    _add_curve_options(parser)
+    parser.add_argument(
+        "--transition",
+        type=float,
+        metavar="L",
+        help="enter the curve through a clothoid of L m (after 20 m of tangent) instead of "
+        "starting in it",
+    )
+    from irw_symbolic.runtime.track.spectra import SPECTRA
+
+    parser.add_argument(
+        "--irregularity",
+        metavar="NAME|FILE.csv",
+        help=f"track irregularities: a spectrum ({', '.join(SPECTRA)}) or a CSV "
+        "distance,alignment,cross_level (m)",
+    )
+    parser.add_argument("--seed", type=int, default=0, help="seed of the irregularity (default 0)")
+
+
+def _layout(args):
+    """The :class:`~irw_symbolic.runtime.track.inputs.TrackLayout` of the flags (None when the
+    track is straight and perfect)."""
+    from irw_symbolic.runtime.track.inputs import TrackLayout
+
+    radius = getattr(args, "curve_radius", None)
+    irregularity = getattr(args, "irregularity", None)
+    if radius is None and not irregularity:
+        if getattr(args, "cant", 0.0) or getattr(args, "transition", None) is not None:
+            raise UsageError("--cant and --transition need --curve-radius")
+        return None
+    if args.transition is not None and not args.transition > 0:
+        raise UsageError(f"--transition must be positive, got {args.transition}")
+    layout = TrackLayout(radius, args.cant, args.transition, irregularity=irregularity,
+                         seed=args.seed)  # fmt: skip
+    layout.curve()  # a one-line error on a non-physical curve, before anything runs
+    return layout
 
 
 def _add_run_time_options(parser):
@@ -1027,6 +1150,15 @@ def build_parser() -> argparse.ArgumentParser:
     swp.add_argument("--resume", action="store_true", help="skip the conditions already in --out")
     swp.add_argument("--atlas", metavar="FILE.png", help="draw the atlas figure")
     swp.set_defaults(func=_cmd_sweep)
+
+    cur = sub.add_parser("curving", help="the steady state in a constant curve (quasi-static)")
+    cur.add_argument("--model", default="g2_irw", help="g2_irw, solid_wheelset or a track model")
+    _add_curve_options(cur, required=True)
+    cur.add_argument("--condition", help="a condition for v, K_psi, C_psi (e.g. V5-S6-C6)")
+    _add_parameter_options(cur)
+    _add_track_options(cur, required=False)
+    cur.add_argument("--json", action="store_true", help="print one JSON object")
+    cur.set_defaults(func=_cmd_curving)
 
     geo = sub.add_parser("contact", help="contact geometry of a wheel/rail profile pair")
     _add_track_options(geo, required=True)

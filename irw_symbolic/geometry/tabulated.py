@@ -99,12 +99,31 @@ class ContactData:
     geometry: dict
     climb_limit: float
 
-    def tan_delta(self, side: str, y) -> np.ndarray:
-        """tan δ of one wheel at y (for the flange-contact report)."""
+    def value(self, quantity: str, y) -> np.ndarray:
+        """A contact quantity (``rho_L``, ``tan_delta_R``, ...) at y, held beyond the table."""
         from scipy.interpolate import PPoly
 
-        c = np.asarray(self.coefficients[f"tan_delta_{side}"])
+        c = np.asarray(self.coefficients[quantity])
         return PPoly(c, np.asarray(self.breaks))(np.clip(y, self.breaks[0], self.breaks[-1]))
+
+    def tan_delta(self, side: str, y) -> np.ndarray:
+        """tan δ of one wheel at y (for the flange-contact report)."""
+        return self.value(f"tan_delta_{side}", y)
+
+    def pure_rolling_offset(self, curvature: float, r0: float, b: float) -> float | None:
+        """The y at which both wheels of a solid axle roll without longitudinal creep in a
+        curve of ``curvature`` (> 0 turning towards +y): the radii's ratio equals the rails'
+        lengths', (r_0 + ρ_L)/(r_0 + ρ_R) = (1 + κb)/(1 − κb) (Wickens 2003, §5.1). The first
+        such y from the centre towards the outer rail; None when the table has none."""
+        side = -1.0 if curvature > 0 else 1.0
+        y = side * np.linspace(0.0, self.climb_limit, 4001)
+        left, right = self.value("rho_L", y), self.value("rho_R", y)
+        mismatch = (r0 + left) * (1 - curvature * b) - (r0 + right) * (1 + curvature * b)
+        crossing = np.flatnonzero(np.sign(mismatch[1:]) != np.sign(mismatch[:-1]))
+        if not len(crossing):
+            return None
+        k = crossing[0]  # linear between the grid points around the sign change
+        return float(y[k] - mismatch[k] * (y[k + 1] - y[k]) / (mismatch[k + 1] - mismatch[k]))
 
 
 def contact_data(table: contact.ContactTable, geometry: dict | None = None):

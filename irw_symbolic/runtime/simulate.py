@@ -296,6 +296,7 @@ class _Limits:
 
     def __init__(self, model, p, u0, clearance, speed_margin, lead=0.0, kind="flange_contact"):
         self.iy = roles.require_state(model, roles.LATERAL_DISPLACEMENT)
+        self.ia = _alignment_input(model)
         self.ipsi = model.state_of_role(roles.YAW_ANGLE)
         if lead and self.ipsi is None:
             raise SimulationInputError(f"model {model.name} has no yaw angle for a flange lead")
@@ -311,13 +312,14 @@ class _Limits:
 
     def values(self, x, u):
         """The margins g(x, u), one row per limit (x may be one state or a block of columns)."""
-        flange = self.clearance - np.abs(x[self.iy])
+        if np.ndim(x) == 2 and np.ndim(u) == 1:
+            u = np.repeat(np.asarray(u, float)[:, None], x.shape[1], axis=1)
+        lateral = x[self.iy] if self.ia is None else x[self.iy] - u[self.ia]
+        flange = self.clearance - np.abs(lateral)
         if self.lead:
             flange = flange - self.lead * np.abs(x[self.ipsi])
         rows = [np.atleast_1d(flange)[None] if np.ndim(x) == 2 else np.array([flange])]
         if self.creep:
-            if np.ndim(x) == 2 and np.ndim(u) == 1:
-                u = np.repeat(np.asarray(u, float)[:, None], x.shape[1], axis=1)
             speeds = self.model.output_rows(self.creep, x, u, self.p)
             rows.append(speeds - (self.floors if np.ndim(x) == 1 else self.floors[:, None]))
         if self.ipsi is not None:
@@ -333,7 +335,7 @@ class _Limits:
         """
         import casadi as ca
 
-        size = ca.fabs(x[self.iy])
+        size = ca.fabs(x[self.iy] if self.ia is None else x[self.iy] - u[self.ia])
         if self.lead:
             size = size + self.lead * ca.fabs(x[self.ipsi])
         inside = size < 1.1 * self.clearance
@@ -494,7 +496,7 @@ def simulate(
         status, message = "nadal_exceeded", f"Y/Q above Nadal's limit for {nadal_duration} s"
         nadal = [c for c in nadal if c["t_start"] <= t[-1]]
     stopped = status != "completed"
-    contacts = _flange_contacts(loaded, t, x)
+    contacts = _flange_contacts(loaded, t, x, u)
     if status == "completed" and contacts:
         status = "flange_contact"  # touched a flange and ran on: stopped stays False
     events = []
@@ -555,12 +557,24 @@ def _nadal(model: GeneratedModel, t, x, u, p, parameters) -> list[dict]:
     return sorted(out, key=lambda c: c["t_start"])
 
 
-def _flange_contacts(model: GeneratedModel, t, x) -> list[dict]:
+def _alignment_input(model) -> int | None:
+    """The index of a track model's alignment input y_a (None on a straight-track model): its
+    flange and its validity limits are judged at y − y_a, the position over the rails."""
+    found = [
+        i for i, r in enumerate(getattr(model, "input_roles", ())) if r == roles.TRACK_ALIGNMENT
+    ]
+    return found[0] if found else None
+
+
+def _flange_contacts(model: GeneratedModel, t, x, u=None) -> list[dict]:
     if not model.has_contact:
         return []
     from irw_symbolic.geometry.tabulated import flange_contacts
 
     lateral = x[roles.require_state(model, roles.LATERAL_DISPLACEMENT)]
+    alignment = _alignment_input(model)
+    if alignment is not None and u is not None:
+        lateral = lateral - u[alignment]
     return flange_contacts(model.contact_data, t, lateral)
 
 

@@ -126,6 +126,9 @@ class Settings:
     """The creep law (``linear``, the paper's, ``shen-hedrick-elkins`` or ``polach``)."""
     nadal_duration: float = NADAL_DURATION
     """s that Y/Q must stay above Nadal's limit for a flange climb (real profiles)."""
+    layout: dict | None = None
+    """The curve and irregularities (:class:`~irw_symbolic.runtime.track.inputs.TrackLayout` as
+    a mapping) the model runs on, through its track counterpart; None for the straight track."""
 
     def record(self) -> dict:
         """The settings as written into the file (the folder of the generated code excepted)."""
@@ -152,6 +155,14 @@ def run_condition(task: tuple) -> dict:
             settings.model, track, kind, settings.generated_dir, settings.creep
         )
     model = loaded[key]
+    inputs, output_step = None, None
+    if settings.layout is not None:
+        from irw_symbolic.runtime.track.inputs import TrackLayout, model_on_track, output_step_for
+
+        layout = TrackLayout(**settings.layout)
+        model = loaded.setdefault((key, "track"), model_on_track(model))
+        inputs = layout.track_input(condition.v, settings.t_end).inputs_of(model, condition.v)
+        output_step = output_step_for(layout, condition.v, settings.t_end)
     varied = (roles.FORWARD_SPEED, roles.YAW_STIFFNESS, roles.YAW_DAMPING)
     names = [roles.require_parameter(model, r) for r in varied]
     values = (condition.v, condition.K_psi, condition.C_psi)
@@ -167,6 +178,8 @@ def run_condition(task: tuple) -> dict:
         nadal_duration=settings.nadal_duration,
         rtol=settings.rtol,
         atol=settings.atol,
+        inputs=inputs,
+        output_step=output_step,
     )
     motion = classify(run).motion
     seconds = time.perf_counter() - started
@@ -189,6 +202,11 @@ def run_condition(task: tuple) -> dict:
         "seconds": seconds,
     }
     row.update({f"final_{k}": v for k, v in run.final.items()})
+    if settings.layout is not None:
+        from irw_symbolic.runtime.track.response import response_statistics
+
+        for name, stats in response_statistics(run, model).items():
+            row.update({f"{name}_{k}": v for k, v in stats.items()})
     return row
 
 
@@ -297,6 +315,7 @@ def sweep(
     track=None,
     creep: str = "linear",
     nadal_duration: float = NADAL_DURATION,
+    layout=None,
 ) -> list[dict]:
     """Run ``conditions``; write rows to ``out`` as they finish; return the rows of this run.
 
@@ -305,14 +324,17 @@ def sweep(
     ``concurrent.futures.Executor`` — a ``dask.distributed`` client's ``get_executor()`` among
     them; by default a process pool of ``workers`` processes (``os.cpu_count()``), or the
     calling process when ``workers == 1``. ``track`` (a :class:`~irw_symbolic.geometry.
-    tabulated.TrackGeometry`) runs the model on that profile pair (its profile counterpart).
+    tabulated.TrackGeometry`) runs the model on that profile pair (its profile counterpart);
+    ``layout`` (a :class:`~irw_symbolic.runtime.track.inputs.TrackLayout`) in that curve and on
+    those irregularities (its track counterpart; the rows then add the response statistics).
     """
     if not t_end > 0:
         raise SweepInputError(f"t_end must be positive, got {t_end}")
     settings = Settings(model, backend, float(t_end), float(y0), base, float(flange_lead),
                         rtol, atol, generated_dir,
                         None if track is None else track.describe(), creep,
-                        float(nadal_duration))  # fmt: skip
+                        float(nadal_duration),
+                        None if layout is None else layout.record())  # fmt: skip
     path = Path(out) if out is not None else None
     skip = finished_conditions(path, settings) if (path and resume) else set()
     if path and path.exists() and not resume:
@@ -381,7 +403,7 @@ def _append(path: Path, row: dict, state: dict) -> None:
     if "fields" not in state:
         if new:
             state["fields"] = list(COMMON_COLUMNS) + sorted(
-                k for k in row if k.startswith("final_")
+                k for k in row if k not in COMMON_COLUMNS
             )
         else:
             with path.open(newline="") as fh:

@@ -63,8 +63,9 @@ class Curve:
             raise CurveError(f"the curve radius must be finite and not zero, got {self.radius}")
         for name in ("transition", "length", "lead"):
             value = getattr(self, name)
-            if not (value >= 0 and math.isfinite(value)):
-                raise CurveError(f"the curve's {name} must not be negative, got {value}")
+            # the circle may run on without end (a constant curve); the rest is finite
+            if not (value >= 0 and (math.isfinite(value) or name == "length")):
+                raise CurveError(f"the curve's {name} must be finite, not negative, got {value}")
         if not (self.running_circles > 0 and abs(self.cant) < self.running_circles):
             raise CurveError(
                 f"the cant {self.cant} m must be smaller than the running circles' spacing "
@@ -91,6 +92,17 @@ class Curve:
     def curvature(self, s) -> np.ndarray:
         """κ(s), 1/m (linear in the transitions: a clothoid)."""
         return self._ramp(s) / self.radius
+
+    def curvature_rate(self, s) -> np.ndarray:
+        """dκ/ds, 1/m²: ±1/(R L_t) in the transitions, 0 elsewhere (the clothoid's constant
+        rate; a track model's κ̇ is v dκ/ds)."""
+        s = np.asarray(s, dtype=float)
+        if self.transition == 0:
+            return np.zeros_like(s)
+        a, b = self.lead, self.lead + self.transition
+        c, d = b + self.length, b + self.length + self.transition
+        rate = np.where((s > a) & (s < b), 1.0, 0.0) - np.where((s > c) & (s < d), 1.0, 0.0)
+        return rate / (self.transition * self.radius)
 
     def cant_at(self, s) -> np.ndarray:
         """h(s), m (a straight ramp in the transitions), on the outer rail."""

@@ -1,0 +1,85 @@
+"""The response of a wheelset to track irregularities: RMS, maxima and spectra (run time).
+
+A run over an irregular track is a stationary random response once the start has died away:
+its statistics are those of the quantities the field reads — the lateral displacement y, the
+yaw angle ψ, the wheel speed difference Δω (IRW) and each wheel's Y/Q — over the run after
+``skip`` seconds: the RMS about zero (y and ψ are measured from the track centre line, so their
+mean is part of the response), the largest |value|, and the one-sided spectrum by Welch's
+method against the spatial frequency Ω = 2πf/v (rad/m), where the track's own spectra live
+(:mod:`irw_symbolic.runtime.track.spectra`).
+
+Examples
+--------
+>>> import numpy as np
+>>> from irw_symbolic.runtime.track.response import rms_and_peak
+>>> rms_and_peak(np.array([3.0, -4.0]))
+{'rms': 3.5355339059327378, 'max_abs': 4.0}
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from irw_symbolic.runtime import roles
+
+QUANTITIES = (roles.LATERAL_DISPLACEMENT, roles.YAW_ANGLE, roles.WHEEL_SPEED_DIFFERENCE)
+"""The response quantities, reported under their roles, with :data:`OVER_RAILS` (y − y_a) and
+the larger |Y/Q| of the two wheels (under ``derailment_quotient``)."""
+OVER_RAILS = "lateral_position_over_rails"
+
+
+def rms_and_peak(values: np.ndarray) -> dict[str, float]:
+    values = np.asarray(values, dtype=float)
+    return {"rms": float(np.sqrt(np.mean(values**2))), "max_abs": float(np.max(np.abs(values)))}
+
+
+def _series(run, model, skip: float) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    keep = run.t >= min(skip, run.t[-1] / 2)
+    series = {}
+    for role in QUANTITIES:
+        values = run.role(role)
+        if values is not None:
+            series[role] = np.asarray(values)[keep]
+    alignment = [i for i, r in enumerate(getattr(model, "input_roles", ()))
+                 if r == roles.TRACK_ALIGNMENT]  # fmt: skip
+    lateral = series.get(roles.LATERAL_DISPLACEMENT)
+    if alignment and lateral is not None:  # the position over the rails, which the contact sees
+        series[OVER_RAILS] = lateral - np.asarray(run.u[alignment[0]])[keep]
+    quotients = [
+        np.asarray(run[n])[keep]
+        for n, r in zip(run.outputs, run.output_roles, strict=True)
+        if r == roles.DERAILMENT_QUOTIENT
+    ]
+    if quotients:
+        series[roles.DERAILMENT_QUOTIENT] = np.max(np.abs(np.vstack(quotients)), axis=0)
+    return run.t[keep], series
+
+
+def response_statistics(run, model=None, skip: float = 1.0) -> dict[str, dict[str, float]]:
+    """RMS and max |·| of y, ψ, Δω and the larger Y/Q of the two wheels after ``skip`` s, and
+    of y − y_a, the position over the rails, when ``model`` (the run's) has an alignment."""
+    _, series = _series(run, model, skip)
+    return {name: rms_and_peak(values) for name, values in series.items()}
+
+
+def response_spectra(run, v: float, model=None, skip: float = 1.0, segment_length: float = 200.0):
+    """Ω (rad/m) and the one-sided spectra of :func:`response_statistics`'s quantities, per
+    rad/m (Welch, Hann windows of ``segment_length`` m, half overlap), on a uniform grid."""
+    from scipy.signal import welch
+
+    t, series = _series(run, model, skip)
+    if len(t) < 16:
+        return np.array([]), {}
+    dt = float(np.median(np.diff(t)))
+    step = v * dt
+    segment = max(16, min(len(t), round(segment_length / step)))
+    spectra = {}
+    omega = np.array([])
+    for name, values in series.items():
+        mean = np.mean(values) if name == roles.DERAILMENT_QUOTIENT else 0.0
+        f, p = welch(values - mean,
+                     fs=1.0 / step, nperseg=segment)  # fmt: skip
+        omega, spectra[name] = 2 * math.pi * f, p / (2 * math.pi)
+    return omega, spectra
