@@ -482,3 +482,127 @@ def bifurcation_figure(report: dict, title: str, path: str | Path) -> Path:
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7, loc="center left")  # the speed markers are labelled along the top
     return _save(fig, path)
+
+
+def curving_figure(rows: Sequence[dict], path: str | Path) -> Path:
+    """Quasi-static curving against the radius (log axis), the layout of curving studies:
+    (a) lateral offset, (b) angle of attack, (c) wear number Tγ, (d) Y/Q, for each wheelset at
+    the balancing speed (solid lines) and at 100 mm cant deficiency (dashed); flange contact
+    marked ○, the solid wheelset's pure-rolling offset dotted."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5), sharex=True)
+    (ax_y, ax_psi), (ax_wear, ax_yq) = axes
+    wheelsets = sorted({r["wheelset"] for r in rows})
+    cases = sorted({r["case"] for r in rows})
+    for k, wheelset in enumerate(wheelsets):
+        colour = COLOURS[k % len(COLOURS)]
+        for case in cases:
+            chosen = [r for r in rows if r["wheelset"] == wheelset and r["case"] == case
+                      and r["status"] == "steady"]  # fmt: skip
+            if not chosen:
+                continue
+            R = np.array([r["R"] for r in chosen])
+            style = {"color": colour, "ls": "-" if case == "balanced" else "--", "marker": ".",
+                     "label": f"{wheelset}, {case}"}  # fmt: skip
+            columns = (("y", 1e3, ax_y), ("psi", 1e3, ax_psi), ("wear", 1.0, ax_wear),
+                       ("y_over_q", 1.0, ax_yq))  # fmt: skip
+            for key, scale, ax in columns:
+                values = np.array([r[key] for r in chosen]) * scale
+                ax.plot(R, values, **style)
+                flange = np.array([r["flange"] for r in chosen])
+                ax.plot(R[flange], values[flange], "o", mfc="none", color=colour, ms=9)
+    pure = sorted({(r["R"], r["pure_rolling"]) for r in rows if r.get("pure_rolling") is not None})
+    if pure:
+        R, y = np.array(pure).T
+        ax_y.plot(R, y * 1e3, "k:", lw=1, label="solid axle's pure rolling (contact table)")
+    ax_y.set(ylabel="y (mm)", title="(a) lateral offset (− towards the outer rail)")
+    ax_psi.set(ylabel="ψ (mrad)", title="(b) angle of attack")
+    ax_wear.set(xlabel="curve radius R (m)", ylabel="Tγ (N)", title="(c) wear number, both wheels")
+    ax_yq.set(xlabel="curve radius R (m)", ylabel="Y/Q", title="(d) larger Y/Q (○ flange contact)")
+    radii = sorted({r["R"] for r in rows})
+    for ax in axes.flat:
+        ax.set_xscale("log")
+        ax.set_xticks(radii, [f"{r:g}" for r in radii], minor=False)
+        ax.minorticks_off()
+        ax.grid(True, which="both", lw=0.3)
+    ax_y.legend(fontsize=7, loc="best")
+    fig.suptitle("Quasi-static curving on S1002/UIC60 1:40, cant 100 mm, S6-C6")
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def curve_entry_figure(runs: dict, path: str | Path) -> Path:
+    """Time histories through a curve entry: (a) y, (b) ψ, (c) Δω, (d) Y/Q of the outer wheel,
+    for each wheelset (``runs``: name → Trajectory), with the track's curvature shaded."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5), sharex=True)
+    (ax_y, ax_psi), (ax_dw, ax_yq) = axes
+    for k, (name, run) in enumerate(runs.items()):
+        style = {"color": COLOURS[k % len(COLOURS)], "lw": 1.2, "label": name}
+        ax_y.plot(run.t, run.lateral * 1e3, **style)
+        ax_psi.plot(run.t, run.yaw * 1e3, **style)
+        if run.delta_omega is not None:
+            ax_dw.plot(run.t, run.delta_omega, **style)
+        quotients = [run[n] for n, r in zip(run.outputs, run.output_roles, strict=True)
+                     if r == "derailment_quotient"]  # fmt: skip
+        if quotients:
+            ax_yq.plot(run.t, np.max(np.vstack(quotients), axis=0), **style)
+    first = next(iter(runs.values()))
+    kappa = [first[n] for n in first.inputs if n == "kappa"]
+    if kappa:
+        twin = ax_y.twinx()
+        twin.fill_between(first.t, 0, np.abs(kappa[0]) * 1e3, color="0.85", zorder=0)
+        twin.set_ylabel("|κ| (1/km)", color="0.5")
+        ax_y.set_zorder(twin.get_zorder() + 1)
+        ax_y.patch.set_visible(False)
+    ax_dw.set(xlabel="t (s)", ylabel="Δω (rad/s)", title="(c) wheel speed difference (IRW)")
+    ax_yq.set(xlabel="t (s)", ylabel="Y/Q", title="(d) larger Y/Q of the two wheels")
+    _finish_time_panels(fig, axes, "Entry into a 300 m curve through a 60 m clothoid, 15 m/s",
+                        ax_y)  # fmt: skip
+    return _save(fig, path)
+
+
+def irregularity_response_figure(runs: dict, track: str, v: float, path: str | Path) -> Path:
+    """Response to irregularities: (a) the track's alignment and each wheelset's y against the
+    distance, (b) ψ, (c) the spectra of y − y_a with the alignment's, (d) Y/Q; ``runs``: name →
+    (Trajectory, model)."""
+    from irw_symbolic.runtime.track.response import OVER_RAILS, response_spectra
+
+    plt = _pyplot()
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5))
+    (ax_y, ax_psi), (ax_psd, ax_yq) = axes
+    first_run, first_model = next(iter(runs.values()))
+    s = v * first_run.t
+    alignment = [first_run[n] for n, r in zip(first_run.inputs, first_model.input_roles,
+                                              strict=True) if r == "track_alignment"]  # fmt: skip
+    if alignment:
+        ax_y.plot(s, alignment[0] * 1e3, color="0.6", lw=0.8, label="track alignment y_a")
+    for k, (name, (run, model)) in enumerate(runs.items()):
+        style = {"color": COLOURS[k % len(COLOURS)], "lw": 0.9, "label": name}
+        ax_y.plot(v * run.t, run.lateral * 1e3, **style)
+        ax_psi.plot(v * run.t, run.yaw * 1e3, **style)
+        omega, spectra = response_spectra(run, v, model)
+        if OVER_RAILS in spectra:
+            ax_psd.loglog(omega[1:], spectra[OVER_RAILS][1:], **style)
+        if "derailment_quotient" in spectra:
+            quotients = [run[n] for n, r in zip(run.outputs, run.output_roles, strict=True)
+                         if r == "derailment_quotient"]  # fmt: skip
+            ax_yq.plot(v * run.t, np.max(np.vstack(quotients), axis=0), **style)
+    if alignment:
+        omega, spectra = response_spectra(first_run, v, first_model)
+        from irw_symbolic.runtime.track.spectra import spectrum
+
+        ax_psd.loglog(omega[1:], spectrum(track).alignment(omega[1:]), "k--", lw=1,
+                      label=f"{track} alignment spectrum")  # fmt: skip
+    ax_y.set(xlabel="s (m)", ylabel="y (mm)", title="(a) lateral displacement and alignment")
+    ax_psi.set(xlabel="s (m)", ylabel="ψ (mrad)", title="(b) yaw angle")
+    ax_psd.set(xlabel="Ω (rad/m)", ylabel="S (m²/(rad/m))",
+               title="(c) spectrum of y − y_a (over the rails)")  # fmt: skip
+    ax_yq.set(xlabel="s (m)", ylabel="Y/Q", title="(d) larger Y/Q")
+    for ax in axes.flat:
+        ax.grid(True, which="both", lw=0.3)
+    for ax in (ax_y, ax_psd):
+        ax.legend(fontsize=7, loc="best")
+    fig.suptitle(f"Response to {track} irregularities at {v:g} m/s on S1002/UIC60, S6-C6")
+    fig.tight_layout()
+    return _save(fig, path)
