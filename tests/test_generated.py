@@ -367,9 +367,18 @@ def test_check_detects_an_edited_and_a_missing_file(tmp_path):
 
 @pytest.mark.slow
 def test_regeneration_is_byte_identical_and_leaves_no_temporary_folder(tmp_path):
-    from irw_symbolic.codegen.generate import generate
+    """Two models regenerated as ``make generate`` writes them (staged, then moved in): a cone
+    model and a profile track model, whose files must equal the committed ones byte for byte.
+    The whole set is ``make check-generated``'s (part of ``make test``, before pytest)."""
+    from irw_symbolic.codegen.generate import write_all
+    from irw_symbolic.runtime.files import staged_folder
 
-    generate(tmp_path / "b")
+    names = ("g2_irw", "solid_wheelset_profile_track")
+    with staged_folder(tmp_path / "b", prune=True) as tmp:
+        manifest = write_all(tmp, derived=[models.derive(n) for n in names])
     assert [p.name for p in tmp_path.iterdir()] == ["b"]
-    assert Path(tmp_path / "b" / "manifest.json").is_file()
-    assert stale_files(GENERATED, tmp_path / "b") == []
+    committed = json.loads((GENERATED / "manifest.json").read_text())["models"]
+    for name in names:
+        assert manifest["models"][name] == committed[name]
+        for file in committed[name]["files"]:
+            assert (tmp_path / "b" / file).read_bytes() == (GENERATED / file).read_bytes(), file
