@@ -1,9 +1,10 @@
 """Track irregularities over distance: realisations of a spectrum, measured tables (run time).
 
 An irregularity is a function of the distance s along the track (m): the lateral alignment
-y_t(s) of the track centre line and the cross level z_t(s) (the height difference of the two
-rails; m). A :class:`TrackIrregularity` holds them sampled on a regular grid, interpolates them
-(linearly) at any s, and reads and writes them as CSV with the header
+y_t(s) of the track centre line (> 0 towards +y, the right rail) and the cross level z_t(s) (the
+height of the left rail over the right one, m: > 0 tilts the track plane towards +y, as the cant
+of a curve turning that way does). A :class:`TrackIrregularity` holds them sampled on a regular
+grid, interpolates them (linearly) at any s, and reads and writes them as CSV with the header
 ``distance,alignment,cross_level`` (metres; gauge, where a table has it, as ``gauge``).
 
 Spectra are *one-sided* power spectral densities in the spatial angular frequency Ω (rad/m),
