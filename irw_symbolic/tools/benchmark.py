@@ -355,6 +355,50 @@ def time_control(repeat: int = 3) -> dict:
     return out
 
 
+def time_track(repeat: int = 3) -> dict:
+    """The track models: wall time per quasi-static curving steady state (continuation and
+    Newton, 20 steps) on the cone and on S1002/UIC60, and a 10-s run of the G2-IRW on German
+    low-disturbance track at 20 m/s (200 m, seed 3) by CVODES with the inputs held over each
+    output step against SciPy's Radau with the input continuous (the generated Jacobian both);
+    medians of ``repeat``, and the two runs' difference in y over the rails."""
+    import numpy as np
+
+    from irw_symbolic.runtime.loader import load_model
+    from irw_symbolic.runtime.simulate import simulate
+    from irw_symbolic.runtime.track.curving import steady_curving
+    from irw_symbolic.runtime.track.inputs import TrackLayout, output_step_for
+
+    out: dict = {"curving_per_state_s": {}}
+    p = resolve(condition="V5-S6-C6")
+    for label, name in (("cone", "g2_irw_track"), ("S1002_UIC60", "g2_irw_profile_track")):
+        model = load_model(name, "python")
+        times = []
+        for _ in range(repeat):
+            started = time.perf_counter()
+            for radius in (150.0, 300.0, 600.0, 1200.0, 3000.0):
+                steady_curving(model, p, radius, 0.1)
+            times.append((time.perf_counter() - started) / 5)
+        out["curving_per_state_s"][label] = statistics.median(times)
+    layout, v, t_end = TrackLayout(irregularity="german-low", seed=3), 20.0, 10.0
+    q = resolve(condition="S6-C6", overrides={"v": v})
+    runs, medians = {}, {}
+    for backend in ("casadi", "scipy"):
+        model = load_model("g2_irw_track", "casadi" if backend == "casadi" else "python")
+        u = layout.track_input(v, t_end).inputs_of(model, v)
+        step = output_step_for(layout, v, t_end)
+        times = []
+        for _ in range(repeat):
+            started = time.perf_counter()
+            runs[backend] = simulate(model, q, y0=0.0, t_end=t_end, backend=backend, inputs=u,
+                                     output_step=step)  # fmt: skip
+            times.append(time.perf_counter() - started)
+        medians[backend] = statistics.median(times)
+    over = {k: r["y"] - r["y_a"] for k, r in runs.items()}
+    out["irregular_run_10s_s"] = medians
+    out["irregular_run_max_difference_m"] = float(np.max(np.abs(over["casadi"] - over["scipy"])))
+    return out
+
+
 def run(out: Path) -> dict:
     sweeps = time_sweeps()
     baselines = time_baselines()
@@ -369,6 +413,7 @@ def run(out: Path) -> dict:
         "against_previous": time_previous_sweep(),
         "real_profiles": time_profile_sweep(),
         "control": time_control(),
+        "track": time_track(),
     }
     per_condition_ours = report["sweep"]["wall_s"] / report["sweep"]["conditions"]
     report["ratios"] = {
@@ -445,6 +490,17 @@ def format_report(report: dict) -> str:
     for label, c in report["control"].items():
         per_sample, factor = c["per_sample_s"] * 1e3, c["real_time_factor"]
         lines.append(f"  {label:<20} {per_sample:8.2f} ms   {factor:6.2f}x real time")
+    lines.append("")
+    track = report["track"]
+    lines.append("track models (medians)")
+    for label, seconds in track["curving_per_state_s"].items():
+        lines.append(f"  curving steady state, {label:<20} {seconds * 1e3:9.1f} ms")
+    runs = track["irregular_run_10s_s"]
+    lines.append(
+        f"  10 s on German low track: CVODES (held inputs) {runs['casadi']:.2f} s, SciPy Radau "
+        f"(continuous) {runs['scipy']:.2f} s; max |Δ(y − y_a)| "
+        f"{track['irregular_run_max_difference_m'] * 1e3:.3f} mm"
+    )
     lines.append("")
     lines.append(f"{'make generate (all models)':<36} {report['make_generate_s']:9.2f} s")
     lines.append("")
