@@ -30,6 +30,7 @@ def _random_points(name, count=6, seed=RNG_SEED):
     for _ in range(count):
         p = {k: v * rng.uniform(0.5, 1.5) for k, v in TABLE_1.items()}  # v, K, C set below
         p.update(v=rng.uniform(1, 45), K_psi=rng.uniform(0, 1e6), C_psi=rng.uniform(0, 1e4))
+        p.update(R_r=rng.uniform(0.1, 2.0))  # a roller rig's roller
         w = p["v"] / p["r_0"]
         x = {
             "y": rng.uniform(-0.03, 0.03),

@@ -726,7 +726,9 @@ def closed_forms_of(model: StateSpaceModel) -> list[str]:
         return names  # every closed form is the linear cone's
     if "wheel_speed_difference" in roles:
         names += ["steady_state_slope", "lateral_offset", "wheel_speed_left", "wheel_speed_right"]
-    if effects.get("gravitational_restoring") and "wheel_speed_difference" in roles:
+    # Eq. (44) is the cone's on rails; on rollers the yaw moments differ (not rederived there)
+    if (effects.get("gravitational_restoring") and "wheel_speed_difference" in roles
+            and not effects.get("roller")):  # fmt: skip
         names.append("decay_coefficient")
     if effects.get("gravitational_restoring"):
         reference = linearisation.divergence_stiffness(models.derive("g2_irw"))

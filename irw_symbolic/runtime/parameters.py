@@ -40,15 +40,19 @@ CONSTRAINTS: dict[str, str] = {
     "v": "positive", "r_0": "positive", "lambda": "conicity", "k_11": "positive",
     "k_22": "positive", "g": "positive", "F_Lz": "nonnegative", "F_Rz": "nonnegative",
     "K_psi": "nonnegative", "C_psi": "nonnegative", "mu": "positive", "k_A": "positive",
-    "k_S": "positive", "A_mu": "positive", "B_mu": "nonnegative",
+    "k_S": "positive", "A_mu": "positive", "B_mu": "nonnegative", "R_r": "positive",
 }  # fmt: skip
 PARAMETER_NAMES = tuple(CONSTRAINTS)
 #: The parameters of the saturating creep laws only: the friction coefficient, and the
 #: reduction factors of Polach's method.
 CREEP_LAW_PARAMETERS = ("mu", "k_A", "k_S", "A_mu", "B_mu")
+#: The parameters of the roller-rig models only: the roller's radius.
+RIG_PARAMETERS = ("R_r",)
 #: The parameters of the paper's models, which a parameter set must give unless a caller asks
 #: for a model's own.
-PAPER_PARAMETERS = tuple(n for n in PARAMETER_NAMES if n not in CREEP_LAW_PARAMETERS)
+PAPER_PARAMETERS = tuple(
+    n for n in PARAMETER_NAMES if n not in CREEP_LAW_PARAMETERS + RIG_PARAMETERS
+)
 
 #: SI unit and meaning of each parameter (Table 1).
 UNITS: dict[str, tuple[str, str]] = {
@@ -75,6 +79,7 @@ UNITS: dict[str, tuple[str, str]] = {
     "k_S": ("1", "Polach's reduction of the creep stiffness in the area of slip"),
     "A_mu": ("1", "Polach's ratio of the friction at infinite slip velocity to mu_0"),
     "B_mu": ("s/m", "Polach's exponential decrease of the friction with slip velocity"),
+    "R_r": ("m", "radius of the rig's rollers at the contact (roller-rig models)"),
 }
 
 #: Roles of the parameters the run-time layer varies (speed searches, suspension maps).
@@ -136,6 +141,7 @@ SCALED_RIG: dict[str, float] = {
     "g": 9.81,
     "F_Lz": _RIG_EXTRA_LOAD * 9.81 / 2,
     "F_Rz": _RIG_EXTRA_LOAD * 9.81 / 2,
+    "R_r": 0.3,  # Table 5's nominal roller diameter, 0.6 m
 }
 
 #: Nominal roller diameter of the rig (Table 5): wheel speed = roller speed · d_r / (2 r_0).

@@ -49,7 +49,7 @@ from irw_symbolic.mechanics.state_space import (
 )
 from irw_symbolic.mechanics.truncation import truncate
 from irw_symbolic.runtime.parameters import CONSTRAINTS, PARAMETER_ROLES, UNITS
-from irw_symbolic.wheelset import actuators, energies, forces, kinematics, track
+from irw_symbolic.wheelset import actuators, energies, forces, kinematics, roller, track
 from irw_symbolic.wheelset import symbols as s
 
 GYROSCOPIC = ("moment", "full", "none")
@@ -91,6 +91,9 @@ class Effects:
         The paper's straight, perfect track, or the track as it is (:mod:`irw_symbolic.
         wheelset.track`): the frame follows a track of curvature κ with cant and cross level
         φ_c and alignment y_a, which become inputs.
+    roller : bool
+        The wheels run on the rollers of a rig of radius R_r instead of rails
+        (:mod:`irw_symbolic.wheelset.roller`; the paper's cone on straight track only).
     """
 
     creep_speed: str = "wheel"
@@ -103,6 +106,7 @@ class Effects:
     creep_law: str = "linear"
     creep_coefficients: str = "fixed"
     track: bool = False
+    roller: bool = False
 
     def __post_init__(self):
         if self.creep_speed not in forces.CREEP_SPEEDS:
@@ -128,6 +132,8 @@ class Effects:
             )
         if self.creep_coefficients == "hertz-kalker" and self.geometry != "profile":
             raise ValueError("Hertz-Kalker creep coefficients need geometry='profile'")
+        if self.roller and (self.geometry != "cone" or self.track):
+            raise ValueError("the roller rig is derived for the cone on a straight track")
 
     @property
     def creep(self) -> tuple[str, str, str, str, bool]:
@@ -252,6 +258,11 @@ MODELS: dict[str, ModelSpec] = {
             ("T", "M_psi"),
         ),
         ModelSpec(
+            "g2_irw_roller",
+            "G2-IRW on the rollers of a rig (the contact on a curved, moving surface)",
+            replace(G2, roller=True),
+        ),
+        ModelSpec(
             "g2_irw_track",
             "G2-IRW on the track as it is: curvature, cant and cross level, alignment as inputs",
             replace(G2, track=True),
@@ -330,6 +341,8 @@ def generalized_forces(effects: Effects) -> dict[sp.Expr, sp.Expr]:
     parts.append(actuators.actuator_generalized_forces())
     if effects.track:
         parts.append(track.track_generalized_forces())
+    if effects.roller:
+        parts.append(roller.roller_generalized_forces(geometry))
     return {q: sp.Add(*(p.get(q, 0) for p in parts)) for q in s.COORDINATES}
 
 
