@@ -61,16 +61,22 @@ def _parameters(args, condition: str | None, model, require_speed: bool = True):
     speed, yaw stiffness and yaw damping.
     """
     from irw_symbolic.runtime import roles
-    from irw_symbolic.runtime.parameters import BASES, resolve
+    from irw_symbolic.runtime.parameters import parameter_source, resolve
 
-    base, file = "table1", None
-    if args.params:
-        if args.params in BASES:
-            base = args.params
-        else:
-            file = args.params
+    base, file = parameter_source(args.params) if args.params else ("table1", None)
+    speed_flag = getattr(args, "v", None)
+    rpm = getattr(args, "wheel_rpm", None)
+    if rpm is not None:
+        if speed_flag is not None:
+            raise UsageError("give --v or --wheel-rpm, not both")
+        if not rpm > 0:
+            raise UsageError(f"--wheel-rpm must be positive, got {rpm}")
+        from irw_symbolic.runtime.rig import speed_of_wheel_rpm
+
+        r0 = resolve(base, file=file, required=()).get("r_0")
+        speed_flag = speed_of_wheel_rpm(rpm, r0)
     flags = {
-        roles.FORWARD_SPEED: getattr(args, "v", None),
+        roles.FORWARD_SPEED: speed_flag,
         roles.YAW_STIFFNESS: args.k_psi,
         roles.YAW_DAMPING: args.c_psi,
     }
@@ -410,13 +416,13 @@ def _cmd_steady_state(args) -> int:
     import math
 
     from irw_symbolic.runtime.loader import load_analysis
-    from irw_symbolic.runtime.parameters import BASES, PARAMETER_NAMES, resolve
+    from irw_symbolic.runtime.parameters import PARAMETER_NAMES, parameter_source, resolve
 
     if args.v is not None and args.wheel_speed_rpm is not None:
         raise UsageError("give either --v or --wheel-speed-rpm, not both")
     base, file = "table1", None
     if args.params:
-        base, file = (args.params, None) if args.params in BASES else ("table1", args.params)
+        base, file = parameter_source(args.params)
     rpm = args.wheel_speed_rpm
     overrides = {"v": args.v}
     if rpm is not None:
@@ -493,6 +499,7 @@ def _cmd_critical_speed(args) -> int:
     )  # fmt: skip
     if model.has_contact:
         report["contact"] = model.contact_data.geometry
+    _add_wheel_rpm(report, params, ("linear_onset_speed", "nonlinear_critical_speed"))
     if args.plot:
         from irw_symbolic.reproduction import plotting
 
@@ -517,12 +524,22 @@ def _cmd_critical_speed(args) -> int:
     return 0
 
 
+def _add_wheel_rpm(report: dict, params, keys) -> None:
+    """``<key>_wheel_rpm`` beside each speed: the wheels' r/min, the unit of Section 5."""
+    from irw_symbolic.runtime.rig import wheel_rpm
+
+    for key in keys:
+        value = report.get(key)
+        report[f"{key}_wheel_rpm"] = None if value is None else wheel_rpm(value, params["r_0"])
+
+
 def _cmd_stability(args) -> int:
     from irw_symbolic.runtime.stability import stability_report
 
     model = _model(args.model)
     p = _parameters(args, None, model, require_speed=False)
     report = stability_report(model, p, (args.v_min, args.v_max))
+    _add_wheel_rpm(report, p, ("hunting_onset_speed",))
     if args.json:
         print(json.dumps(report))
         return 0
@@ -538,7 +555,8 @@ def _cmd_stability(args) -> int:
         end = report["hunting"][0][1]
         print(f"  unstable (hunting) from the lowest speed searched, {lo:g} m/s, to {end:.3g} m/s")
     elif onset:
-        print(f"  hunting onset speed: {onset:.6g} m/s")
+        print(f"  hunting onset speed: {onset:.6g} m/s "
+              f"(wheels at {report['hunting_onset_speed_wheel_rpm']:.1f} r/min)")  # fmt: skip
     else:
         print(f"  no hunting onset in {lo:g}-{hi:g} m/s")
     if report["divergence"]:
@@ -983,6 +1001,12 @@ def _add_parameter_options(parser):
         help="parameter set (table1, scaled_rig) or a TOML file (default table1)",
     )
     parser.add_argument("--v", type=float, help="forward speed, m/s (overrides the condition)")
+    parser.add_argument(
+        "--wheel-rpm",
+        type=float,
+        metavar="N",
+        help="the wheels' speed in r/min instead of --v (v = N·2π/60·r_0; Section 5's unit)",
+    )
     parser.add_argument("--k-psi", type=float, help="yaw stiffness K_psi, N·m/rad")
     parser.add_argument("--c-psi", type=float, help="yaw damping C_psi, N·m·s/rad")
 

@@ -149,6 +149,22 @@ ROLLER_DIAMETER = 0.6
 
 BASES = {"table1": TABLE_1, "scaled_rig": SCALED_RIG}
 
+#: Parameter files shipped with the package, by the name ``--params`` takes: the scaled rig on
+#: its rollers with the creep coefficients and the yaw suspension Table 5 lacks
+#: (:mod:`irw_symbolic.runtime.rig` says where each value comes from).
+NAMED_SETS = {"scaled_rig_roller": Path(__file__).parent / "data" / "scaled_rig_roller.toml"}
+
+
+def parameter_source(text: str) -> tuple[str, Path | None]:
+    """What ``--params`` names: a base (``table1``, ``scaled_rig``), a shipped set
+    (:data:`NAMED_SETS`) or a TOML file; returns (base, file)."""
+    if text in BASES:
+        return text, None
+    if text in NAMED_SETS:
+        return "table1", NAMED_SETS[text]
+    return "table1", Path(text)
+
+
 #: Tables 2–4, in SI: speed (m/s), yaw stiffness (N·m/rad), yaw damping (N·m·s/rad).
 SPEEDS = (1.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 45.0)
 YAW_STIFFNESSES = tuple(k * 1e3 for k in (0, 2, 5, 10, 20, 50, 100, 200, 500, 1000))

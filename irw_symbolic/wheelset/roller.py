@@ -21,16 +21,18 @@ the two surfaces (Jaschinski, Chollet, Iwnicki, Wickens & von Würzen, *Vehicle 
   (W/2) θ; at the wheels' lateral lever arms ∓b the two give a yaw moment −W λ b ψ r_0/(R_r + r_0),
   which takes away the share r_0/(R_r + r_0) of the gravitational yaw moment of Eq. (7); the
   lateral components at the shifted contacts add W λ² ψ r_0²/(R_r + r_0);
-* the roller's surface moves at the roller's surface speed, which plays the part of v; to first
-  order it moves along the common tangent, so the creepages of Eqs. (28)–(31) are those of the
-  track with v the surface speed (the difference of the two surfaces' velocities lies along the
-  normal: ``tests/test_roller.py``).
+* the roller's surface moves at the roller's surface speed, which plays the part of v: at the
+  contact it moves along the rim's tangent, which leans by θ from the rail's direction, so the
+  surface's velocity differs from a rail's by v θ along the vertical — across the contact plane
+  but for a part of order λθ, which the paper's horizontal creep directions leave out as they do
+  the contact plane's own inclination λ. The creepages of Eqs. (28)–(31) are therefore kept, with
+  v the surface speed.
 
 Examples
 --------
 >>> from irw_symbolic.wheelset.roller import contact_on_roller
 >>> contact_on_roller("R")["theta"]
-lambda*psi*r_0/(R_r + r_0)
+lambda*r_0*psi(t)/(R_r + r_0)
 """
 
 from __future__ import annotations
