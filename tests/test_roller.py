@@ -25,7 +25,8 @@ R_r = s.P["R_r"]
 
 def test_the_rig_model_becomes_the_track_model_as_the_roller_grows():
     rig, track = derive("g2_irw_roller"), derive("g2_irw")
-    assert rig.state_names == track.state_names and rig.input_names == track.input_names
+    assert rig.state_names == track.state_names
+    assert rig.input_names == (*track.input_names, "e_L", "e_R")  # the rollers' radius errors
     for a, b in zip(rig.rhs, track.rhs, strict=True):
         assert sp.simplify(sp.limit(a, R_r, sp.oo) - b) == 0
     assert "R_r" in rig.parameter_names
@@ -82,3 +83,29 @@ def test_the_yaw_moment_of_the_normal_forces_on_the_rollers():
     assert float(derived.xreplace(values)) == pytest.approx(moment, rel=5e-3)
     # it takes the share r_0/(R_r + r_0) off Eq. (7)'s W λ b ψ (and W λ² ψ r_0²/(R_r + r_0))
     assert moment == pytest.approx(-W * lam * psi * r * (b - lam * r) / (R + r), rel=5e-3)
+
+
+def test_a_roller_radius_error_moves_the_surface_under_its_wheel():
+    """A left roller larger by e runs its surface at v(1 + e/R_r): the free left wheel rolls
+    without creep at ω_L = v(1 + e/R_r)/r_0 (centred), and nothing else moves."""
+    import numpy as np
+
+    from irw_symbolic.runtime.loader import load_model
+    from irw_symbolic.runtime.parameters import NAMED_SETS, resolve
+    from irw_symbolic.runtime.rig import tolerance_inputs
+
+    model = load_model("g2_irw_roller", "python")
+    p = resolve(file=NAMED_SETS["scaled_rig_roller"], required=model.parameters)
+    e = 1e-4
+    x = dict(zip(model.states, model.reference_state(model.parameter_vector(p)), strict=True))
+    x["omega_L"] = p["v"] * (1 + e / p["R_r"]) / p["r_0"]
+    u = model.input_vector({"e_L": e})
+    rates = model.rhs(np.array(list(x.values())), u, model.parameter_vector(p))
+    assert np.allclose(rates, 0.0, atol=1e-9)
+    # the once-per-revolution input: the roller turns at v/R_r
+    u_of = tolerance_inputs(model, p["v"], p["R_r"], e, (0.0, math.pi))
+    period = 2 * math.pi * p["R_r"] / p["v"]
+    left = model.input_roles.index("roller_radius_error_left")
+    right = model.input_roles.index("roller_radius_error_right")
+    assert u_of(0.0)[left] == pytest.approx(e) and u_of(0.0)[right] == pytest.approx(-e)
+    assert u_of(period)[left] == pytest.approx(e)

@@ -18,7 +18,7 @@ from pathlib import Path
 from irw_symbolic.runtime.classify import classify
 from irw_symbolic.runtime.loader import load_model
 from irw_symbolic.runtime.parameters import NAMED_SETS, resolve
-from irw_symbolic.runtime.rig import speed_of_wheel_rpm, wheel_rpm
+from irw_symbolic.runtime.rig import TOLERANCE, speed_of_wheel_rpm, tolerance_inputs, wheel_rpm
 from irw_symbolic.runtime.simulate import simulate
 from irw_symbolic.runtime.stability import stability_report
 
@@ -109,7 +109,28 @@ def rows() -> list[dict]:
             "agrees": abs(ripple * 1e3 - 0.162) < 0.002,
         }
     )
+    amplitudes = {
+        label: tolerance_ripple(620.0, phases)
+        for label, phases in (("opposite", (0.0, math.pi)), ("in phase", (0.0, 0.0)))
+    }
+    out.append({"observation": "6.2: the ±0.1 mm roller tolerance ↔ the ≈ 0.5 r/min Δω ripple of "
+                               "Figs. 26 and 29 (620 r/min)",
+                "model": "; ".join(f"{v:.2f} r/min ({k})" for k, v in amplitudes.items()),
+                "agrees": 0.25 <= max(amplitudes.values()) <= 1.0})  # fmt: skip
     return out
+
+
+def tolerance_ripple(rpm: float, phases, t_end: float = 12.0) -> float:
+    """The Δω ripple (half its peak-to-peak over the last 4 s, r/min) of the rig at ``rpm`` with
+    the yaw suspension, centred, its rollers ±0.1 mm out of round once per revolution."""
+    p = rig_parameters()
+    p["v"] = speed_of_wheel_rpm(rpm, p["r_0"])
+    model = load_model(MODEL, "casadi")
+    u = tolerance_inputs(model, p["v"], p["R_r"], TOLERANCE, phases)
+    run = simulate(model, p, y0=0.0, t_end=t_end, inputs=u, output_step=1e-3)
+    late = run.t >= t_end - 4.0
+    delta = run.delta_omega[late] * 60 / (2 * math.pi)
+    return float((delta.max() - delta.min()) / 2)
 
 
 def markdown(table: list[dict], extra: list[str]) -> str:
@@ -138,6 +159,13 @@ def main(argv=None) -> int:
         else "no k_22 in 0.05-20 × the Hertz-Kalker value moves the onset without "
         "suspension to 895 r/min",
     ]
+    ripple = float(table[-1]["model"].split(" r/min")[0])
+    if ripple > 0:  # the response is linear in the roller's small radius error
+        needed_mm = TOLERANCE * 0.5 / ripple * 1e3
+        extra.append(
+            f"a Δω ripple of 0.5 r/min at 620 r/min: rollers out of round by ±{needed_mm:.2f} mm "
+            f"in opposite phase (±{TOLERANCE * 1e3:.1f} mm gives {ripple:.2f} r/min)"
+        )
     text = markdown(table, extra)
     print(text)
     if args.out:

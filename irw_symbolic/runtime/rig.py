@@ -33,6 +33,8 @@ import math
 from collections.abc import Mapping
 
 from irw_symbolic.geometry import hertz, kalker
+from irw_symbolic.runtime import roles
+from irw_symbolic.runtime.errors import InputError
 from irw_symbolic.runtime.parameters import SCALED_RIG, total_vertical_load
 
 SCALE = 9.0
@@ -78,3 +80,31 @@ def wheel_rpm(v: float, r0: float) -> float:
 def speed_of_wheel_rpm(rpm: float, r0: float) -> float:
     """The surface speed v (m/s) at which the wheels turn at ``rpm`` r/min."""
     return rpm * 2 * math.pi / 60.0 * r0
+
+
+TOLERANCE = 1.0e-4
+"""m: the rollers' machining tolerance of the best of the paper's three rigs, ±0.1 mm (§6.2)."""
+
+
+def tolerance_inputs(model, v: float, roller_radius: float, amplitude: float = TOLERANCE,
+                     phases: tuple[float, float] = (0.0, math.pi), base=None):  # fmt: skip
+    """u(t) of a roller-rig model whose rollers are out of round by ``amplitude``: each roller's
+    radius error at its wheel's contact, e = amplitude · cos(Ω_r t + phase), once per revolution
+    of the roller (Ω_r = v/R_r); ``phases`` (left, right), opposite by default (the worst case
+    for the wheel speed difference: the two rollers' errors then drive the wheels apart)."""
+    import numpy as np
+
+    wanted = (roles.ROLLER_RADIUS_ERROR_LEFT, roles.ROLLER_RADIUS_ERROR_RIGHT)
+    index = [model.input_roles.index(r) if r in model.input_roles else None for r in wanted]
+    if None in index:
+        raise InputError(f"model {model.name} has no roller radius-error inputs")
+    fixed = model.input_vector(base or {})
+    rate = v / roller_radius
+
+    def u(t):
+        vector = fixed.copy()
+        for i, phase in zip(index, phases, strict=True):
+            vector[i] = amplitude * np.cos(rate * t + phase)
+        return vector
+
+    return u

@@ -39,6 +39,10 @@ TRACK_ROLL = "track_roll"
 TRACK_ALIGNMENT = "track_alignment"
 TRACK_ROLES = (TRACK_CURVATURE, TRACK_CURVATURE_RATE, TRACK_ROLL, TRACK_ALIGNMENT)
 
+# inputs of the roller-rig models
+ROLLER_RADIUS_ERROR_LEFT = "roller_radius_error_left"
+ROLLER_RADIUS_ERROR_RIGHT = "roller_radius_error_right"
+
 # parameters
 FORWARD_SPEED = "forward_speed"
 YAW_STIFFNESS = "yaw_stiffness"

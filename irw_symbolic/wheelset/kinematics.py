@@ -44,7 +44,10 @@ from sympy.physics.vector import Point, ReferenceFrame
 from irw_symbolic.mechanics.truncation import truncate
 from irw_symbolic.wheelset.contact_functions import contact_function
 from irw_symbolic.wheelset.symbols import (
+    P,
     b,
+    e_L_t,
+    e_R_t,
     kappa_t,
     lam,
     phi_c_t,
@@ -82,6 +85,8 @@ SMALL_MOTION = (
     phi_c_t,
     sp.Derivative(y_a_t, t),
     y_a_t,
+    e_L_t,  # a roller's radius error, small against R_r
+    e_R_t,
 )
 
 
@@ -113,7 +118,7 @@ def contact_coordinate(track: bool = False) -> sp.Expr:
     rolling radii, contact angles and normal forces are those of the wheelset's position over
     the rails, while its inertia and the frame it is joined to see y.
     """
-    return y_t - y_a_t if track else y_t
+    return y_t - y_a_t if track is True else y_t
 
 
 def track_rate() -> sp.Expr:
@@ -254,14 +259,23 @@ def _contact_point(side: str, geometry: str, track: bool) -> Point:
     return point
 
 
-def frame_velocity(position, track: bool = False):
+def frame_velocity(position, track: bool | str = False, side: str | None = None):
     """Ground velocity of the point of the track-following frame N at ``position`` (from the
     track centre line under the carrier): v N.x on the straight track; in a curve the frame
     also turns at Ω = vκ about N.z (:func:`track_rate`), so v N.x + Ω N.z × r. Its forward
     component v (1 − κ r_y) is the speed of the rail at the lateral position r_y: the outer
     rail of a curve (κ > 0: the left one, r_y = −b) runs at v (1 + κb), the inner at v (1 − κb),
-    the difference of path lengths a curve imposes on the two wheels (Wickens 2003, §5.1)."""
+    the difference of path lengths a curve imposes on the two wheels (Wickens 2003, §5.1).
+
+    With ``track="roller"`` (a roller rig) the surface under wheel ``side`` moves at
+    v (1 + e/R_r), e the roller's radius error at the contact (Section 6.2's machining
+    tolerance; v the nominal surface speed Ω_r R_r)."""
     N, _, _ = frames()
+    if track == "roller":  # on a rig: the roller's surface under the wheel, Ω_r (R_r + e)
+        if side is None:
+            return v * N.x
+        error = {"L": e_L_t, "R": e_R_t}[side]
+        return v * (1 + error / P["R_r"]) * N.x
     if not track:
         return v * N.x
     return v * N.x + (track_rate() * N.z).cross(position)
@@ -273,7 +287,7 @@ def wheel_centre_ground_velocity(side: str, track: bool = False):
     N, _, _ = frames()
     centre = wheel_centre(side, roll=False)
     position = centre.pos_from(carrier_centre()) + y_t * N.y
-    return frame_velocity(position, track) + centre.vel(N)
+    return frame_velocity(position, track, side) + centre.vel(N)
 
 
 def wheel_material_velocity_at_contact(side: str, geometry: str = "cone", track: bool = False):

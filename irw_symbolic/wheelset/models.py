@@ -144,8 +144,14 @@ class Effects:
             self.geometry,
             self.creep_law,
             self.creep_coefficients,
-            self.track,
+            self.kinematics,
         )
+
+    @property
+    def kinematics(self) -> bool | str:
+        """What the wheels run over: the paper's rails (False), the track as it is (True), or a
+        rig's rollers (``'roller'``)."""
+        return "roller" if self.roller else self.track
 
 
 @dataclass(frozen=True)
@@ -261,6 +267,7 @@ MODELS: dict[str, ModelSpec] = {
             "g2_irw_roller",
             "G2-IRW on the rollers of a rig (the contact on a curved, moving surface)",
             replace(G2, roller=True),
+            inputs=(*_IRW_INPUTS, *s.ROLLER_INPUTS),
         ),
         ModelSpec(
             "g2_irw_track",
@@ -388,6 +395,7 @@ _MOTION = (
     s.omega_R_dot,
     *s.TRACK_INPUTS.values(),
     s.y_a_dot,
+    *s.ROLLER_INPUTS.values(),
 )
 """The small motion in state symbols, y aside: on a real profile pair y is kept whole."""
 
@@ -501,6 +509,10 @@ _INPUT_INFO = {
               "left rail)", "track_roll"),
     "y_a": ("m", "track", "lateral alignment of the track centre line (towards +y)",
             "track_alignment"),
+    "e_L": ("m", "roller", "radius error of the left wheel's roller at the contact",
+            "roller_radius_error_left"),
+    "e_R": ("m", "roller", "radius error of the right wheel's roller at the contact",
+            "roller_radius_error_right"),
 }  # fmt: skip
 
 _FORM_STATES = {
@@ -573,7 +585,7 @@ def _creep_outputs(spec: ModelSpec) -> list[Variable]:
             out.append(
                 Variable(
                     f"v_{side}",
-                    s.snapshot(kinematics.forward_speed(side, e.track)),
+                    s.snapshot(kinematics.forward_speed(side, e.kinematics)),
                     role,
                     "m/s",
                     "forward speed of the wheel, the denominator of its creepages (Eqs. 2, 4)",

@@ -103,6 +103,12 @@ TRACK_INPUTS: dict[str, sp.Symbol] = {"kappa": kappa, "kappa_dot": kappa_dot, "p
                                       "y_a": y_a}  # fmt: skip
 INPUT_SYMBOLS.update(TRACK_INPUTS)
 
+#: The roller rig's inputs: each roller's radius error at its wheel's contact (m), the machining
+#: tolerance of Section 6.2 as it turns under the wheel.
+e_L_t, e_R_t = dynamicsymbols("e_L e_R")
+ROLLER_INPUTS: dict[str, sp.Symbol] = {n: sp.Symbol(n, real=True) for n in ("e_L", "e_R")}
+INPUT_SYMBOLS.update(ROLLER_INPUTS)
+
 #: Total vertical load carried by the two wheels, W = (m_C + 2 m_W) g + F_Lz + F_Rz (Eqs. 6–7).
 W = (m_C + 2 * m_W) * g + F_Lz + F_Rz
 
@@ -125,6 +131,8 @@ def _snapshot_map() -> dict[sp.Expr, sp.Symbol]:
         phi_c_t: phi_c,
         d(y_a_t, t): y_a_dot,
         y_a_t: y_a,
+        e_L_t: ROLLER_INPUTS["e_L"],
+        e_R_t: ROLLER_INPUTS["e_R"],
     }
 
 
