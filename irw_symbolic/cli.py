@@ -1028,8 +1028,8 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("condition", help="e.g. V10-S6-C6 (Tables 2-4), or V10 with --k-psi/--c-psi")
     sim.add_argument(
         "--model",
-        default="g2_irw",
-        help="any generated model: g2_irw (default), classical_irw, solid_wheelset, ... "
+        default=None,
+        help="any generated model: g2_irw (default, or the --params set's), classical_irw, ... "
         "(see generated/manifest.json)",
     )
     _add_run_options(sim)
@@ -1122,7 +1122,7 @@ def build_parser() -> argparse.ArgumentParser:
     steady.set_defaults(func=_cmd_steady_state)
 
     stab = sub.add_parser("stability", help="linear stability: hunting onset speed and divergence")
-    stab.add_argument("--model", default="g2_irw")
+    stab.add_argument("--model", help="default g2_irw, or the model the --params set names")
     stab.add_argument(
         "--params", metavar="SET|FILE.toml", help="table1 (default), scaled_rig or a TOML file"
     )
@@ -1141,7 +1141,7 @@ def build_parser() -> argparse.ArgumentParser:
         "critical-speed",
         help="nonlinear critical speed (speed ramp from a limit cycle) beside the linear onset",
     )
-    crit.add_argument("--model", default="g2_irw")
+    crit.add_argument("--model", help="default g2_irw, or the model the --params set names")
     _add_parameter_options(crit)
     _add_contact_options(crit)
     crit.add_argument("--v-start", type=float, help="ramp start, m/s (default 2 %% above the "
@@ -1209,12 +1209,27 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _default_model(params: str | None) -> str:
+    """The model a command runs without ``--model``: the one its parameter set names (the rig's
+    set names the rig model), else the G2-IRW."""
+    from irw_symbolic.runtime.parameters import BASES, load_parameter_file, parameter_source
+
+    if params and params not in BASES:
+        _, file = parameter_source(params)
+        model = load_parameter_file(file)["model"]
+        if model:
+            return model
+    return "g2_irw"
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run ``irw``. Bad input (:class:`~irw_symbolic.runtime.errors.InputError`, a file that
     cannot be read or written) is one line on stderr and exit 2; anything else is a bug and
     keeps its traceback."""
     args = build_parser().parse_args(argv)
     try:
+        if getattr(args, "model", "") is None:
+            args.model = _default_model(getattr(args, "params", None))
         return args.func(args)
     except (InputError, OSError) as exc:
         message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__

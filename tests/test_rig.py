@@ -70,3 +70,19 @@ def test_speed_twice_is_a_usage_error(capsys):
     assert main(["simulate", "V1", "--params", "scaled_rig_roller", "--v", "1",
                  "--wheel-rpm", "200"]) != 0  # fmt: skip
     assert "--v or --wheel-rpm" in capsys.readouterr().err
+
+
+def test_the_rig_set_runs_its_own_model_and_critical_speed_reports_r_per_min(capsys, tmp_path):
+    assert main(["simulate", "V1", "--params", "scaled_rig_roller", "--t-end", "2", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["model"] == "g2_irw_roller"
+    argv = ["critical-speed", "--params", "scaled_rig_roller", "--v-end", "2", "--step", "0.2",
+            "--json"]  # fmt: skip
+    assert main(argv) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["model"] == "g2_irw_roller"
+    for key in ("linear_onset_speed", "nonlinear_critical_speed"):
+        assert report[f"{key}_wheel_rpm"] == pytest.approx(rig.wheel_rpm(report[key], 0.04))
+    bad = tmp_path / "bad.toml"
+    bad.write_text("model = 3\n")
+    assert main(["simulate", "V1", "--params", str(bad)]) != 0
+    assert "model must be a model's name" in capsys.readouterr().err

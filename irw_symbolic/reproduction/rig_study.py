@@ -39,6 +39,18 @@ def onset_rpm(model: str = MODEL, **overrides) -> float | None:
     return None if v is None else wheel_rpm(v, p["r_0"])
 
 
+def critical_rpm(v_end: float, **overrides) -> float | None:
+    """The nonlinear critical speed in r/min: a hunting cycle started above the linear onset,
+    the speed ramped down in 0.05-m/s steps (12 r/min) until it dies
+    (:func:`irw_symbolic.runtime.critical_speed.critical_speed_report`)."""
+    from irw_symbolic.runtime.critical_speed import critical_speed_report
+
+    p = rig_parameters(**overrides)
+    report = critical_speed_report(load_model(MODEL, "casadi"), p, v_end, None, step=0.05)
+    v = report["nonlinear_critical_speed"]
+    return None if v is None else wheel_rpm(v, p["r_0"])
+
+
 def run_at(rpm: float, t_end: float = 20.0, **overrides):
     p = rig_parameters(**overrides)
     p["v"] = speed_of_wheel_rpm(rpm, p["r_0"])
@@ -92,6 +104,15 @@ def rows() -> list[dict]:
                          f"({on_rails:.0f} on rails)",
                 "agrees": abs(with_suspension - 800) < 40
                           and with_suspension < without})  # fmt: skip
+    ramp_with, ramp_without = critical_rpm(2.0), critical_rpm(0.5, **NO_SUSPENSION)
+    within = ramp_with < 800 < with_suspension
+    out.append({"observation": "5.2, the same as the nonlinear critical speed (the lowest speed "
+                               "a hunting cycle survives, ramping down)",
+                "model": f"{ramp_with:.0f} r/min with, {ramp_without:.0f} r/min without: 800 lies "
+                         f"in the suspended rig's band {ramp_with:.0f}-{with_suspension:.0f}, "
+                         "but it is higher than without",
+                "agrees": ("partly: 800 in the band; not lower than without" if within
+                           else False)})  # fmt: skip
     slope = 2 * p["lambda"] * speed_of_wheel_rpm(575.0, p["r_0"]) / p["r_0"] ** 2
     out.append(
         {
@@ -136,7 +157,8 @@ def tolerance_ripple(rpm: float, phases, t_end: float = 12.0) -> float:
 def markdown(table: list[dict], extra: list[str]) -> str:
     lines = ["| paper (Section: observation) | model | agrees |", "|---|---|---|"]
     for r in table:
-        lines.append(f"| {r['observation']} | {r['model']} | {'yes' if r['agrees'] else 'no'} |")
+        agrees = r["agrees"] if isinstance(r["agrees"], str) else ("yes" if r["agrees"] else "no")
+        lines.append(f"| {r['observation']} | {r['model']} | {agrees} |")
     return "\n".join(lines) + "\n\n" + "\n".join(f"- {e}" for e in extra) + "\n"
 
 

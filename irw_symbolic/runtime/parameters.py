@@ -210,7 +210,9 @@ def condition_name(v_index: int, s_index: int, c_index: int) -> str:
 
 
 def load_parameter_file(path: str | Path) -> dict:
-    """Read a TOML parameter file: ``{"base": ..., "parameters": {...}}`` (names checked)."""
+    """Read a TOML parameter file: ``{"base": ..., "model": ..., "parameters": {...}}`` (names
+    checked). ``model`` (optional) is the model the set is for, which the CLI runs when no
+    ``--model`` is given (the rig's set names the rig model)."""
     path = Path(path)
     if not path.is_file():
         raise ParameterError(f"no parameter file at {path}")
@@ -219,6 +221,9 @@ def load_parameter_file(path: str | Path) -> dict:
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise ParameterError(f"{path} is not valid TOML: {exc}") from None
     base = data.pop("base", None)
+    model = data.pop("model", None)
+    if model is not None and not isinstance(model, str):
+        raise ParameterError(f"{path}: model must be a model's name, got {model!r}")
     values = dict(data.pop("parameters", {}))
     for key, value in data.items():
         if isinstance(value, dict):
@@ -231,7 +236,7 @@ def load_parameter_file(path: str | Path) -> dict:
             raise ParameterError(f"{path}: unknown parameter {key!r}")
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ParameterError(f"{path}: parameter {key!r} must be a number, got {value!r}")
-    return {"base": base, "parameters": {k: float(v) for k, v in values.items()}}
+    return {"base": base, "model": model, "parameters": {k: float(v) for k, v in values.items()}}
 
 
 def validate(values: Mapping[str, float], required=PAPER_PARAMETERS) -> dict[str, float]:
