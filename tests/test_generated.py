@@ -46,7 +46,9 @@ def _random_points(name, count=6, seed=RNG_SEED):
              "T": rng.uniform(-1000, 1000), "M_psi": rng.uniform(-300, 300),
              # the track models' track: a curve down to 150 m, cant, alignment
              "kappa": rng.uniform(-1 / 150, 1 / 150), "kappa_dot": rng.uniform(-0.01, 0.01),
-             "phi_c": rng.uniform(-0.1, 0.1), "y_a": rng.uniform(-0.006, 0.006)}  # fmt: skip
+             "phi_c": rng.uniform(-0.1, 0.1), "y_a": rng.uniform(-0.006, 0.006),
+             # the roller rig's rollers out of round
+             "e_L": rng.uniform(-2e-4, 2e-4), "e_R": rng.uniform(-2e-4, 2e-4)}  # fmt: skip
         points.append(
             (
                 np.array([x[s] for s in m.state_names]),

@@ -25,6 +25,7 @@ CONTRACT_INPUTS = {
     "solid_wheelset_polach": ("T", "M_psi"),
     "solid_wheelset_profile_polach": ("T", "M_psi"),
     "g2_irw_track": ("T_L", "T_R", "M_psi", *TRACK),
+    "g2_irw_roller": ("T_L", "T_R", "M_psi", "e_L", "e_R"),  # the rollers' radius errors
     "g2_irw_profile_track": ("T_L", "T_R", "M_psi", *TRACK),
     "solid_wheelset_track": ("T", "M_psi", *TRACK),
     "solid_wheelset_profile_track": ("T", "M_psi", *TRACK),

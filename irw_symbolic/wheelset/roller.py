@@ -28,6 +28,11 @@ the two surfaces (Jaschinski, Chollet, Iwnicki, Wickens & von Würzen, *Vehicle 
   the contact plane's own inclination λ. The creepages of Eqs. (28)–(31) are therefore kept, with
   v the surface speed.
 
+The roller's transverse profile (Fig. 23b's crown) does not change this: a convex crown touches
+the linear cone along the cone's straight generator, so the normal is the cone's, as on the knife
+edge, and only the contact's lateral place on the roller moves; the crown enters the contact
+patch (Hertz's ellipse, :mod:`irw_symbolic.runtime.rig`).
+
 Examples
 --------
 >>> from irw_symbolic.wheelset.roller import contact_on_roller
