@@ -23,7 +23,7 @@ generate: $(STAMP)           ## regenerate generated/ from the derivation (commi
 	$(BIN)/python -m irw_symbolic.codegen.generate generated
 
 check-generated: $(STAMP)    ## fail when generated/ differs from a fresh generation
-	$(BIN)/python -m irw_symbolic.codegen.generate --check generated
+	$(BIN)/python -m irw_symbolic.codegen.generate --check generated --cache $(VENV)/check-generated.sha256
 
 test: $(STAMP) lint check-generated  ## the whole test suite, notebooks included
 	$(BIN)/python -m pytest

@@ -384,3 +384,21 @@ def test_regeneration_is_byte_identical_and_leaves_no_temporary_folder(tmp_path)
         assert manifest["models"][name] == committed[name]
         for file in committed[name]["files"]:
             assert (tmp_path / "b" / file).read_bytes() == (GENERATED / file).read_bytes(), file
+
+
+def test_the_freshness_cache_sees_every_change_of_a_generated_file(tmp_path):
+    """``make check-generated`` skips the regeneration only while the inputs' digest (the
+    package's files, generated/'s files, the library versions) equals the last passing one."""
+    from irw_symbolic.codegen.generate import inputs_digest, main
+
+    folder = tmp_path / "g"
+    folder.mkdir()
+    (folder / "model.py").write_text("x = 1\n")
+    before = inputs_digest(folder)
+    (folder / "model.py").write_text("x = 2\n")
+    assert inputs_digest(folder) != before
+    cache = tmp_path / "cache"
+    cache.write_text(inputs_digest(folder) + "\n")
+    assert main([str(folder), "--check", "--cache", str(cache)]) == 0  # unchanged: it holds
+    (folder / "model.py").write_text("x = 3\n")  # a hand edit: the cache no longer vouches
+    assert inputs_digest(folder) != cache.read_text().strip()  # so the full check runs

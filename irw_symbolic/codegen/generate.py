@@ -940,6 +940,30 @@ def stale_files(folder: Path, fresh: Path | None = None) -> list[str]:
     return problems
 
 
+def inputs_digest(folder: Path) -> str:
+    """SHA-256 of everything a freshness check depends on: every file of the package (the
+    derivation, the generator, the profile data), every file of ``folder``, and the versions of
+    Python and of the libraries that print the code. Equal digests mean the last full check
+    still holds; any edit to a source or to a generated file changes it."""
+    import hashlib
+    import platform
+
+    import numpy
+    import scipy
+
+    package = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for version in (platform.python_version(), sp.__version__, ca.__version__,
+                    numpy.__version__, scipy.__version__):  # fmt: skip
+        h.update(version.encode() + b"\0")
+    for root in (package, Path(folder)):
+        for path in sorted(
+            p for p in root.rglob("*") if p.is_file() and "__pycache__" not in p.parts
+        ):
+            h.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
+    return h.hexdigest()
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m irw_symbolic.codegen.generate", description=__doc__.split("\n")[0]
@@ -948,15 +972,31 @@ def main(argv: list[str] | None = None) -> int:
         "folder", nargs="?", default="generated", help="output folder (default: generated)"
     )
     parser.add_argument("--check", action="store_true", help="only check that FOLDER is fresh")
+    parser.add_argument(
+        "--cache",
+        type=Path,
+        help="with --check: a file holding the inputs' digest of the last full check that passed; "
+        "when nothing has changed since, the check holds without regenerating",
+    )
     args = parser.parse_args(argv)
     started = time.perf_counter()
     if args.check:
+        digest = inputs_digest(Path(args.folder)) if args.cache else None
+        if args.cache and args.cache.is_file() and args.cache.read_text().strip() == digest:
+            print(f"{args.folder}/ is fresh (no source or generated file changed since the last "
+                  f"full check, {digest[:12]})")  # fmt: skip
+            return 0
         problems = stale_files(Path(args.folder))
         if problems:
+            if args.cache:
+                args.cache.unlink(missing_ok=True)
             print(f"{args.folder}/ is stale (run `make generate` and commit it):", file=sys.stderr)
             for line in problems:
                 print(f"  {line}", file=sys.stderr)
             return 1
+        if args.cache:
+            args.cache.parent.mkdir(parents=True, exist_ok=True)
+            args.cache.write_text(digest + "\n")
         print(f"{args.folder}/ is fresh ({time.perf_counter() - started:.1f} s)")
         return 0
     manifest = generate(
