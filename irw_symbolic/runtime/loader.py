@@ -201,6 +201,10 @@ class GeneratedModel:
         """Index of the state with ``role``, or None when the model has none."""
         return self.state_roles.index(role) if role in self.state_roles else None
 
+    def input_of_role(self, role: str) -> int | None:
+        """Index of the input with ``role`` (a track model's alignment, ...), or None."""
+        return self.input_roles.index(role) if role in self.input_roles else None
+
     def output_of_role(self, role: str) -> list[int]:
         """Indices of the outputs with ``role`` (possibly several, e.g. one per wheel)."""
         return [i for i, r in enumerate(self.output_roles) if r == role]

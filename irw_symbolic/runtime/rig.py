@@ -95,7 +95,7 @@ def tolerance_inputs(model, v: float, roller_radius: float, amplitude: float = T
     import numpy as np
 
     wanted = (roles.ROLLER_RADIUS_ERROR_LEFT, roles.ROLLER_RADIUS_ERROR_RIGHT)
-    index = [model.input_roles.index(r) if r in model.input_roles else None for r in wanted]
+    index = [model.input_of_role(r) for r in wanted]
     if None in index:
         raise InputError(f"model {model.name} has no roller radius-error inputs")
     fixed = model.input_vector(base or {})

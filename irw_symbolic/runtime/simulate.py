@@ -560,10 +560,7 @@ def _nadal(model: GeneratedModel, t, x, u, p, parameters) -> list[dict]:
 def _alignment_input(model) -> int | None:
     """The index of a track model's alignment input y_a (None on a straight-track model): its
     flange and its validity limits are judged at y − y_a, the position over the rails."""
-    found = [
-        i for i, r in enumerate(getattr(model, "input_roles", ())) if r == roles.TRACK_ALIGNMENT
-    ]
-    return found[0] if found else None
+    return model.input_of_role(roles.TRACK_ALIGNMENT)
 
 
 def _flange_contacts(model: GeneratedModel, t, x, u=None) -> list[dict]:

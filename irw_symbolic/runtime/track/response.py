@@ -42,11 +42,10 @@ def _series(run, model, skip: float) -> tuple[np.ndarray, dict[str, np.ndarray]]
         values = run.role(role)
         if values is not None:
             series[role] = np.asarray(values)[keep]
-    alignment = [i for i, r in enumerate(getattr(model, "input_roles", ()))
-                 if r == roles.TRACK_ALIGNMENT]  # fmt: skip
+    alignment = None if model is None else model.input_of_role(roles.TRACK_ALIGNMENT)
     lateral = series.get(roles.LATERAL_DISPLACEMENT)
-    if alignment and lateral is not None:  # the position over the rails, which the contact sees
-        series[OVER_RAILS] = lateral - np.asarray(run.u[alignment[0]])[keep]
+    if alignment is not None and lateral is not None:  # over the rails, what the contact sees
+        series[OVER_RAILS] = lateral - np.asarray(run.u[alignment])[keep]
     quotients = [
         np.asarray(run[n])[keep]
         for n, r in zip(run.outputs, run.output_roles, strict=True)
